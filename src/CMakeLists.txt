@@ -1,15 +1,17 @@
 # Experiments shared by the command line and the tests.
 add_library(pmjtrace_analysis STATIC
   convergence.cpp
+  image_comparison.cpp
   integrands.cpp)
 target_include_directories(pmjtrace_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pmjtrace_analysis PUBLIC samplers TBB::tbb)
+target_link_libraries(pmjtrace_analysis PUBLIC samplers pmjtrace_render TBB::tbb)
 
 # The renderer. OpenImageIO stays out of it: linking it costs ~0.18 s at every start.
 add_library(pmjtrace_render STATIC
   render/exr_output.cpp
   render/gltf_scene.cpp
   render/lights.cpp
+  render/pixel_estimates.cpp
   render/ray_tracer.cpp
   render/renderer.cpp
   render/texture.cpp)
@@ -27,6 +29,7 @@ add_executable(pmjtrace
   command_compare.cpp
   command_integrate.cpp
   command_points.cpp
+  command_reference.cpp
   command_render.cpp)
 target_compile_definitions(pmjtrace PRIVATE
   PMJTRACE_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf")

@@ -2,6 +2,7 @@
 // bare Lambertian path tracer, all on the same scene and camera and measured in one run,
 // so that the ratios are meaningful on a noisy machine.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -306,6 +307,74 @@ BareFigures measure_bare(const SceneView& view, const BenchSettings& s) {
   return f;
 }
 
+// ---- the share of render time spent drawing samples ----
+
+// The dimensions each sample draws, in order, each sample's list closed by end_of_sample.
+constexpr uint16_t end_of_sample = 0xffff;
+
+template <class S>
+struct RecordingSamples {
+  PixelSamples<S>& samples;
+  std::vector<uint16_t>& drawn;
+  Point2 get(uint32_t dimension) {
+    drawn.push_back(uint16_t(dimension));
+    return samples.get(dimension);
+  }
+};
+
+struct SamplingFigures {
+  std::string sequence;
+  double render_rate = 0;       // samples per second, 1 thread
+  double draw_rate = 0;         // the same samples' draws alone, samples per second
+  double draws_per_sample = 0;  // 2D points
+};
+
+// Renders one pass on one thread, recording every draw; then times the pass and the same
+// draws replayed without tracing, in the same order, pattern set-up included.
+SamplingFigures measure_sampling(const SceneView& view, const std::string& name, const BenchSettings& s) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  set_render_float_modes();
+  const Sequence sequence = make_sequence(name, 1);
+  const bool moving = view.scene.moving();
+  const double samples = double(s.width) * s.height * s.spp;
+  SamplingFigures f{name};
+  std::visit(
+      [&](const auto& seq) {
+        using S = std::decay_t<decltype(seq)>;
+        std::vector<uint16_t> drawn;
+        PixelSamples<S> pixel(seq);
+        for (int y = 0; y < s.height; ++y)
+          for (int x = 0; x < s.width; ++x) {
+            pixel.start_pixel(pixel_domain(x, y));
+            for (uint32_t i = 0; i < s.spp; ++i) {
+              pixel.start(i);
+              RecordingSamples<S> recording{pixel, drawn};
+              sample_radiance(view, renderer_settings, recording, s.width, s.height, x, y, moving, PixelSampling::box);
+              drawn.push_back(end_of_sample);
+            }
+          }
+        f.draws_per_sample = double(drawn.size()) / samples - 1.0;
+        Film film(s.width, s.height);
+        f.render_rate = best_rate(s.seconds, samples, [&] { render_pass(view, sequence, renderer_settings, film, 0, s.spp); });
+        f.draw_rate = best_rate(s.seconds, samples, [&] {
+          uint32_t bits = 0;
+          const uint16_t* next = drawn.data();
+          for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+              pixel.start_pixel(pixel_domain(x, y));
+              for (uint32_t i = 0; i < s.spp; ++i, ++next) {
+                pixel.start(i);
+                for (; *next != end_of_sample; ++next) bits ^= std::bit_cast<uint32_t>(pixel.get(*next).x);
+                bits += uint32_t(pixel.sample_class());  // the film's class split draws too
+              }
+            }
+          sink = bits;
+        });
+      },
+      sequence);
+  return f;
+}
+
 // ---- the report ----
 
 void print_mean(const char* name, glm::dvec3 mean) {
@@ -313,7 +382,8 @@ void print_mean(const char* name, glm::dvec3 mean) {
 }
 
 void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigures& bare,
-                  const RendererFigures& pmj02, const RendererFigures& random) {
+                  const RendererFigures& pmj02, const RendererFigures& random,
+                  const std::vector<SamplingFigures>& sampling) {
   std::printf("\nraw Embree rays, 1 thread                       Mrays/s\n");
   std::printf("  %-44s %7.2f\n", "coherent primary (pixel centres, scanlines)", 1e-6 * rays.primary);
   std::printf("  %-44s %7.2f\n", "incoherent (cosine about the normal)", 1e-6 * rays.incoherent);
@@ -345,6 +415,13 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   std::printf("pmj02 over random: %.1f%% of the renderer's time per sample\n",
               100.0 * (1.0 - pmj02.single / random.single));
 
+  std::printf("\nshare of render time drawing samples, 1 thread, %u spp per pass: the pass's draws\n"
+              "replayed without tracing (pattern set-up and class included) over the whole pass\n", s.spp);
+  std::printf("  %-12s %12s %14s %10s %8s\n", "", "Msamples/s", "draws/sample", "ns/draw", "share");
+  for (const SamplingFigures& f : sampling)
+    std::printf("  %-12s %12.3f %14.2f %10.1f %7.1f%%\n", f.sequence.c_str(), 1e-6 * f.render_rate,
+                f.draws_per_sample, 1e9 / (f.draw_rate * f.draws_per_sample), 100.0 * f.render_rate / f.draw_rate);
+
   std::printf("\nimage mean, RGB (a check that all three solve the same problem; the bare\n"
               "tracer ignores shading normals)\n");
   print_mean("bare tracer", t.radiance / double(t.paths));
@@ -374,12 +451,15 @@ void run_bench_render(const BenchRenderOptions& o) {
   RendererFigures pmj02 = measure_renderer(view, make_sequence("pmj02", 1), s);
   RendererFigures random = measure_renderer(view, make_sequence("random", 1), s);
   const double render_mib = peak_resident_mib();
+  std::vector<SamplingFigures> sampling;
+  for (const char* name : {"random", "halton-owen", "sobol-owen", "pmj", "pmj02"})
+    sampling.push_back(measure_sampling(view, name, s));
 
   set_render_float_modes();  // render_pass sets them in its own workers
   RayFigures rays = measure_rays(view, s);
   BareFigures bare = measure_bare(view, s);
 
-  print_report(s, rays, bare, pmj02, random);
+  print_report(s, rays, bare, pmj02, random, sampling);
   std::printf("\npeak resident memory after rendering %dx%d: %.1f MiB (%.1f MiB before loading the scene)\n",
               width, height, render_mib, start_mib);
   std::printf("load average at the end: %.2f\n", load_average());

@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ctime>
+#include <limits>
 #include <memory>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "commands.h"
+#include "exr_output.h"
 #include "gltf_scene.h"
 #include "image_decoding.h"
 #include "renderer.h"
@@ -32,9 +35,28 @@ struct CompareOptions {
   std::string csv;
 };
 
+// Seconds of CPU time used by all of the process's threads.
+double cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// The reference's own predicted error, from its variance layer: it adds in quadrature to
+// every RMSE measured against it. NaN for a reference without one (made elsewhere).
+double reference_rmse(const std::string& path, const OIIO::ImageSpec& spec) {
+  if (spec.channelindex("variance.R") < 0 && spec.channelindex("state.A.count") < 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  ImageMetadata unused;
+  PixelEstimates reference = read_pixel_estimates(path, unused);
+  double sum = 0;
+  for (const auto& v : reference.variance) sum += v.x + v.y + v.z;
+  return std::sqrt(sum / (3.0 * double(reference.variance.size())));
+}
+
 // The reference's R, G, B channels, looked up by name (OpenEXR and OpenImageIO list them in
 // different orders).
-OIIO::ImageBuf read_reference(const std::string& path) {
+OIIO::ImageBuf read_reference(const std::string& path, double& own_rmse) {
   OIIO::ImageBuf file(path);
   if (!file.read()) throw std::runtime_error(path + ": cannot read the reference: " + file.geterror());
   int channels[3];
@@ -43,6 +65,7 @@ OIIO::ImageBuf read_reference(const std::string& path) {
     channels[c] = file.spec().channelindex(names[c]);
     if (channels[c] < 0) throw std::runtime_error(path + ": the reference has no channel " + names[c]);
   }
+  own_rmse = reference_rmse(path, file.spec());
   return OIIO::ImageBufAlgo::channels(file, 3, channels);
 }
 
@@ -60,14 +83,15 @@ OIIO::ImageBuf film_image(const Film& film) {
 struct Row {
   std::string sequence;
   uint32_t spp;
-  double rmse_mean, rmse_std, seconds_mean, samples_per_second;
+  double rmse_mean, rmse_std, seconds_mean, samples_per_second, cpu_seconds_mean;
 };
 
 void run_compare(const CompareOptions& o) {
   std::vector<uint32_t> spp = o.spp;
   std::sort(spp.begin(), spp.end());
   spp.erase(std::unique(spp.begin(), spp.end()), spp.end());
-  OIIO::ImageBuf reference = read_reference(o.reference);
+  double floor;
+  OIIO::ImageBuf reference = read_reference(o.reference, floor);
   const int width = reference.spec().width, height = reference.spec().height;
   SceneLoadOptions load_options;
   load_options.decode_image = decode_image_with_oiio;
@@ -83,20 +107,23 @@ void run_compare(const CompareOptions& o) {
   std::vector<Row> rows;
   for (const auto& name : o.sequences) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
-    std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size());
+    std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size());
     for (uint32_t s = 0; s < o.seeds; ++s) {
       Sequence sequence = make_sequence(name, s + 1);
       Film film(width, height);
-      double elapsed = 0;
+      double elapsed = 0, elapsed_cpu = 0;
       uint32_t done = 0;
       for (size_t k = 0; k < spp.size(); ++k) {
         auto start = std::chrono::steady_clock::now();
+        double start_cpu = cpu_seconds();
         render_pass(view, sequence, settings, film, done, spp[k] - done, sampling);
         elapsed += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        elapsed_cpu += cpu_seconds() - start_cpu;
         done = spp[k];
         auto comparison = OIIO::ImageBufAlgo::compare(film_image(film), reference, 0.0f, 0.0f);
         rmse[k].push_back(comparison.rms_error);
         seconds[k].push_back(elapsed);
+        cpu[k].push_back(elapsed_cpu);
       }
     }
     for (size_t k = 0; k < spp.size(); ++k) {
@@ -109,23 +136,26 @@ void run_compare(const CompareOptions& o) {
       for (double x : rmse[k]) var += (x - m) * (x - m);
       double sd = rmse[k].size() > 1 ? std::sqrt(var / double(rmse[k].size() - 1)) : 0.0;
       double t = mean(seconds[k]);
-      rows.push_back({name, spp[k], m, sd, t, double(spp[k]) * width * height / t});
+      rows.push_back({name, spp[k], m, sd, t, double(spp[k]) * width * height / t, mean(cpu[k])});
     }
   }
 
-  std::printf("%-12s %6s %12s %12s %10s %12s\n", "sequence", "spp", "rmse", "rmse sd", "seconds", "Msamples/s");
+  std::printf("the reference's own predicted RMSE: %.3g\n", floor);
+  std::printf("%-12s %6s %12s %12s %10s %10s %12s\n", "sequence", "spp", "rmse", "rmse sd", "seconds", "cpu s",
+              "Msamples/s");
   for (const Row& r : rows)
-    std::printf("%-12s %6u %12.6g %12.3g %10.3f %12.3f\n", r.sequence.c_str(), r.spp, r.rmse_mean, r.rmse_std,
-                r.seconds_mean, r.samples_per_second * 1e-6);
+    std::printf("%-12s %6u %12.6g %12.3g %10.3f %10.3f %12.3f\n", r.sequence.c_str(), r.spp, r.rmse_mean, r.rmse_std,
+                r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6);
   if (!o.csv.empty()) {
     std::string temporary = o.csv + ".partial";
     {
       std::ofstream out(temporary);
-      out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s\n";
+      out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse\n";
       out.precision(9);
       for (const Row& r : rows)
         out << o.scene << ',' << r.sequence << ',' << r.spp << ',' << o.seeds << ',' << r.rmse_mean << ','
-            << r.rmse_std << ',' << r.seconds_mean << ',' << r.samples_per_second << '\n';
+            << r.rmse_std << ',' << r.seconds_mean << ',' << r.samples_per_second << ',' << r.cpu_seconds_mean << ','
+            << floor << '\n';
       if (!out) throw std::runtime_error(o.csv + ": cannot write");
     }
     std::filesystem::rename(temporary, o.csv);

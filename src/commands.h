@@ -14,6 +14,7 @@ void add_bench_command(CLI::App& app);
 void add_bench_render_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_reference_commands(CLI::App& app);  // reference, check
 
 // Thrown by a command to end the program with `status` after it has finished cleanly
 // (an interrupted render exits with 130, as shells expect after SIGINT).

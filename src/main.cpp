@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   pmj::add_bench_render_command(app);
   pmj::add_render_command(app);
   pmj::add_compare_command(app);
+  pmj::add_reference_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
     return e.status;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pmjtrace: error: %s\n", e.what());
-    return 1;
+    return 2;  // 1 is `check`'s "the images differ", as diff has it
   }
   return 0;
 }

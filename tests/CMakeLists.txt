@@ -3,6 +3,7 @@ add_executable(pmjtrace_tests
   test_classes.cpp
   test_convergence.cpp
   test_direct_lighting.cpp
+  test_image_comparison.cpp
   test_render.cpp
   test_scene_loading.cpp
   test_self_intersection.cpp
@@ -29,3 +30,23 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:
 add_test(NAME render_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:pmjtrace>
           ${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf ${CMAKE_CURRENT_SOURCE_DIR}/data/textured-screen.gltf)
+
+# Each scene against its reference image (tests/references/, from scripts/make_references.py);
+# the comparator must also catch a scene broken on purpose.
+set(reference_failures ${CMAKE_CURRENT_BINARY_DIR}/reference-failures)
+foreach(scene cornell-box teapots-checker teapots-textured teapots-arealight dof motion-blur)
+  add_test(NAME reference.${scene}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene}
+            --failure-dir ${reference_failures})
+endforeach()
+foreach(defect light camera)
+  add_test(NAME reference.detects_broken_${defect}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} cornell-box
+            --bad ${defect} --failure-dir ${reference_failures})
+endforeach()
+
+# The seed's findings on the discontinuous scenes: pixel sampling, and the area light alone.
+foreach(scene teapots-checker teapots-arealight)
+  add_test(NAME findings.${scene}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene})
+endforeach()

@@ -65,13 +65,35 @@ ls "$work" | grep -q partial && fail "a partial file was left behind"
 render --spp 16 --max-depth 3 -o "$work/ref.exr" || fail "reference render"
 "$pmjtrace" compare "$scene" --reference "$work/ref.exr" --sequences pmj02,random --spp 4,16 --seeds 1 \
   --max-depth 3 --csv "$work/cmp.csv" > "$work/cmp.txt" 2> "$work/log" || fail "compare: $(cat "$work/log")"
-head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s' \
+head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse' \
   || fail "CSV header: $(head -1 "$work/cmp.csv")"
 [ "$(tail -n +2 "$work/cmp.csv" | wc -l)" -eq 4 ] || fail "expected 4 CSV rows"
 awk -F, '$2 == "pmj02" && $3 == 16 { exit !($5 == 0) }' "$work/cmp.csv" || fail "pmj02 seed 1 at 16 spp is not its own reference"
 awk -F, '$2 == "random" && $3 == 4 { exit !($5 > 0) }' "$work/cmp.csv" || fail "random shows no error"
 "$pmjtrace" compare "$scene" --reference "$work/missing.exr" > /dev/null 2> "$work/err" && fail "compare without reference succeeded"
 grep -q "missing.exr: cannot read the reference" "$work/err" || fail "compare: $(cat "$work/err")"
+
+# reference and check: a render reduced to a reference matches itself; a mismatch exits 1,
+# an error 2, each with its message.
+"$pmjtrace" reference "$work/ref.exr" -o "$work/small.exr" > "$work/out" 2> "$work/log" || fail "reference: $(cat "$work/log")"
+grep -q "predicted RMSE" "$work/out" || fail "reference printed no predicted RMSE: $(cat "$work/out")"
+"$pmjtrace" check "$work/ref.exr" --reference "$work/small.exr" > "$work/out" || fail "a render does not match itself: $(cat "$work/out")"
+"$pmjtrace" render "$scene" --res 48x32 --spp 16 --max-depth 3 --sequence random -o "$work/other.exr" 2> /dev/null
+"$pmjtrace" check "$work/other.exr" --reference "$work/tex.exr" > "$work/out" 2> "$work/err"
+[ $? -eq 2 ] && grep -q "the image is 48x32 but the reference is 32x32" "$work/err" || fail "check of mismatched sizes: $(cat "$work/err")"
+"$pmjtrace" check "$textured" --reference "$work/small.exr" > /dev/null 2> "$work/err"
+[ $? -eq 2 ] && grep -q "textured-screen.gltf: cannot read" "$work/err" || fail "check of a non-EXR: $(cat "$work/err")"
+"$pmjtrace" render "$scene" --res 48x32 --spp 1 -o "$work/one.exr" 2> /dev/null
+"$pmjtrace" reference "$work/one.exr" -o "$work/never.exr" > /dev/null 2> "$work/err" && fail "reference of 1 spp succeeded"
+grep -q "class without samples" "$work/err" || fail "reference of 1 spp: $(cat "$work/err")"
+[ -e "$work/never.exr" ] && fail "reference of 1 spp left a file"
+cp "${scene%.gltf}.bin" "$work/"
+sed 's/"emissiveFactor": \[1.0, 1.0, 1.0\]/"emissiveFactor": [1.5, 1.5, 1.5]/' "$scene" > "$work/bright.gltf"
+"$pmjtrace" render "$work/bright.gltf" --res 48x32 --spp 64 --max-depth 3 --sequence random \
+  -o "$work/bright.exr" 2> /dev/null || fail "render of the brighter scene"
+"$pmjtrace" check "$work/bright.exr" --reference "$work/small.exr" --failure-dir "$work/failed" > "$work/out"
+[ $? -eq 1 ] && grep -q "^FAIL" "$work/out" || fail "an image 1.5x too bright passed: $(cat "$work/out")"
+[ -s "$work/failed/bright.error.exr" ] || fail "check wrote no error image"
 
 # Bad input: a message naming the problem, a non-zero exit, no EXR.
 expect_error() {  # expect_error PATTERN ARGS...

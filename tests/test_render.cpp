@@ -119,7 +119,7 @@ TEST_F(Furnace, NonFiniteRadianceIsCountedNotAccumulated) {
 // 2^26 additions of 0.5 in float average to 0.125; the film's double sums keep 0.5.
 TEST(Film, AccumulatesInDouble) {
   PixelSums p;
-  for (uint32_t i = 0; i < (1u << 26); ++i) p.sum[i & 1] += glm::dvec3(0.5f), ++p.count[i & 1];
+  for (uint32_t i = 0; i < (1u << 26); ++i) p.add(i & 1, glm::dvec3(0.5f));
   EXPECT_DOUBLE_EQ(p.mean().x, 0.5);
 }
 
@@ -127,7 +127,8 @@ bool same_film(const Film& a, const Film& b) {
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const auto& p = a.pixels[i];
     const auto& q = b.pixels[i];
-    if (std::memcmp(&p.sum, &q.sum, sizeof p.sum) || p.count[0] != q.count[0] || p.count[1] != q.count[1])
+    if (std::memcmp(&p.sum, &q.sum, sizeof p.sum) || p.count[0] != q.count[0] || p.count[1] != q.count[1] ||
+        std::memcmp(&p.sum_squares, &q.sum_squares, sizeof p.sum_squares))
       return false;
   }
   return true;

@@ -1,6 +1,7 @@
 #include "exr_output.h"
 
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfRgba.h>
 #include <ImfStringAttribute.h>
 
 namespace pmj {
@@ -49,6 +51,10 @@ Planes layout(size_t n) {
     }
     p.add(std::string("state.") + k + ".count", Imf::UINT, n);
   }
+  for (const char* c : colour_names) {
+    p.add(std::string("state.squares.") + c + ".hi", Imf::UINT, n);
+    p.add(std::string("state.squares.") + c + ".lo", Imf::UINT, n);
+  }
   return p;
 }
 
@@ -61,6 +67,43 @@ Imf::FrameBuffer frame_buffer(Planes& p, int width) {
 }
 
 uint32_t float_bits(double v) { return std::bit_cast<uint32_t>(float(v)); }
+
+// Written beside the target under a temporary name and renamed over it.
+void write_atomically(const std::string& path, Imf::Header& header, const ImageMetadata& metadata,
+                      const Imf::FrameBuffer& frame) {
+  header.compression() = Imf::ZIP_COMPRESSION;
+  for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
+  for (const auto& [name, value] : metadata.numbers) header.insert(name, Imf::DoubleAttribute(value));
+  std::string temporary = path + ".partial";
+  try {
+    Imf::OutputFile file(temporary.c_str(), header);
+    file.setFrameBuffer(frame);
+    file.writePixels(header.dataWindow().max.y - header.dataWindow().min.y + 1);
+  } catch (const std::exception& e) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot write: " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot write: " + ec.message());
+  }
+}
+
+void read_metadata(const Imf::Header& header, ImageMetadata& metadata) {
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) metadata.strings.emplace_back(it.name(), s->value());
+    if (auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&it.attribute())) metadata.numbers.emplace_back(it.name(), d->value());
+  }
+}
+
+// The size of a file's data window, which must start at the origin.
+std::pair<int, int> image_size(const Imf::Header& header) {
+  Imath::Box2i window = header.dataWindow();
+  if (window.min.x != 0 || window.min.y != 0) throw std::runtime_error("data window does not start at 0,0");
+  return {window.max.x + 1, window.max.y + 1};
+}
 
 }  // namespace
 
@@ -82,44 +125,29 @@ void write_exr(const std::string& path, const Film& film, const ImageMetadata& m
       }
       planes.data[k++][i] = p.count[cls];
     }
+    for (int c = 0; c < 3; ++c) {
+      uint64_t bits = std::bit_cast<uint64_t>(p.sum_squares[c]);
+      planes.data[k++][i] = uint32_t(bits >> 32);
+      planes.data[k++][i] = uint32_t(bits);
+    }
   }
   Imf::Header header(film.width, film.height);
-  header.compression() = Imf::ZIP_COMPRESSION;
-  for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
-  for (const auto& [name, value] : metadata.numbers) header.insert(name, Imf::DoubleAttribute(value));
   for (size_t k = 0; k < planes.names.size(); ++k) header.channels().insert(planes.names[k], Imf::Channel(planes.types[k]));
-
-  std::string temporary = path + ".partial";
-  try {
-    Imf::OutputFile file(temporary.c_str(), header);
-    file.setFrameBuffer(frame_buffer(planes, film.width));
-    file.writePixels(film.height);
-  } catch (const std::exception& e) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write: " + e.what());
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write: " + ec.message());
-  }
+  write_atomically(path, header, metadata, frame_buffer(planes, film.width));
 }
 
 Film read_exr_state(const std::string& path, ImageMetadata& metadata) {
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();
-    Imath::Box2i window = header.dataWindow();
-    int width = window.max.x - window.min.x + 1, height = window.max.y - window.min.y + 1;
-    if (window.min.x != 0 || window.min.y != 0) throw std::runtime_error("data window does not start at 0,0");
+    auto [width, height] = image_size(header);
     Film film(width, height);
     Planes planes = layout(film.pixels.size());
     for (size_t k = 0; k < planes.names.size(); ++k)
       if (!header.channels().findChannel(planes.names[k]))
         throw std::runtime_error("no channel '" + planes.names[k] + "': not written by pmjtrace render");
     file.setFrameBuffer(frame_buffer(planes, width));
-    file.readPixels(window.min.y, window.max.y);
+    file.readPixels(0, height - 1);
     size_t state = 0;  // the first state channel
     while (planes.names[state].rfind("state.", 0) != 0) ++state;
     for (size_t i = 0; i < film.pixels.size(); ++i) {
@@ -132,15 +160,120 @@ Film read_exr_state(const std::string& path, ImageMetadata& metadata) {
         }
         p.count[cls] = planes.data[k++][i];
       }
+      for (int c = 0; c < 3; ++c) {
+        uint64_t hi = planes.data[k++][i], lo = planes.data[k++][i];
+        p.sum_squares[c] = std::bit_cast<double>(hi << 32 | lo);
+      }
     }
-    for (auto it = header.begin(); it != header.end(); ++it) {
-      if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) metadata.strings.emplace_back(it.name(), s->value());
-      if (auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&it.attribute())) metadata.numbers.emplace_back(it.name(), d->value());
-    }
+    read_metadata(header, metadata);
     return film;
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot resume: " + e.what());
   }
+}
+
+namespace {
+
+// The reference's half-float layers after R, G, B.
+const char* const reference_layers[2] = {"variance", "sample_variance"};
+
+std::string reference_channel(int k) {  // k in 0..8
+  return k < 3 ? colour_names[k] : std::string(reference_layers[k / 3 - 1]) + "." + colour_names[k % 3];
+}
+
+}  // namespace
+
+void write_reference_exr(const std::string& path, const PixelEstimates& image, const ImageMetadata& metadata) {
+  const size_t n = image.mean.size();
+  std::vector<std::vector<Imath::half>> planes(9, std::vector<Imath::half>(n));
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      planes[c][i] = Imath::half(float(image.mean[i][c]));
+      planes[3 + c][i] = Imath::half(float(image.variance[i][c]));
+      planes[6 + c][i] = Imath::half(float(image.sample_variance[i][c]));
+    }
+  std::vector<uint32_t> samples(image.samples.begin(), image.samples.end());
+  Imf::Header header(image.width, image.height);
+  Imf::FrameBuffer frame;
+  for (int k = 0; k < 9; ++k) {
+    const std::string name = reference_channel(k);
+    header.channels().insert(name, Imf::Channel(Imf::HALF));
+    frame.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(planes[k].data()), sizeof(Imath::half),
+                                  sizeof(Imath::half) * size_t(image.width)));
+  }
+  header.channels().insert("spp", Imf::Channel(Imf::UINT));
+  frame.insert("spp", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(samples.data()), sizeof(uint32_t),
+                                 sizeof(uint32_t) * size_t(image.width)));
+  write_atomically(path, header, metadata, frame);
+}
+
+PixelEstimates read_pixel_estimates(const std::string& path, ImageMetadata& metadata) {
+  bool render_state;
+  try {
+    Imf::InputFile file(path.c_str());
+    render_state = file.header().channels().findChannel("state.A.count") != nullptr;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read: " + e.what());
+  }
+  if (render_state) return pixel_estimates(read_exr_state(path, metadata));
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imf::Header& header = file.header();
+    auto [width, height] = image_size(header);
+    const size_t n = size_t(width) * height;
+    std::vector<std::vector<float>> planes(9, std::vector<float>(n));
+    std::vector<uint32_t> samples(n);
+    Imf::FrameBuffer frame;
+    bool half[3];
+    for (int k = 0; k < 10; ++k) {
+      const std::string name = k < 9 ? reference_channel(k) : "spp";
+      const Imf::Channel* channel = header.channels().findChannel(name);
+      if (!channel)
+        throw std::runtime_error("no channel '" + name + "': neither a render nor a reference written by pmjtrace");
+      if (k < 3) half[k] = channel->type == Imf::HALF;
+      if (k < 9)
+        frame.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(planes[k].data()), sizeof(float),
+                                      sizeof(float) * size_t(width)));
+      else
+        frame.insert(name, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(samples.data()), sizeof(uint32_t),
+                                      sizeof(uint32_t) * size_t(width)));
+    }
+    file.setFrameBuffer(frame);
+    file.readPixels(0, height - 1);
+    read_metadata(header, metadata);
+    PixelEstimates image;
+    image.width = width, image.height = height;
+    image.mean.resize(n);
+    image.variance.resize(n);
+    image.sample_variance.resize(n);
+    image.samples = std::move(samples);
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double value = planes[c][i], variance = planes[3 + c][i], sample_variance = planes[6 + c][i];
+        if (!std::isfinite(value) || !(variance >= 0) || !(sample_variance >= 0))
+          throw std::runtime_error("pixel (" + std::to_string(i % width) + ", " + std::to_string(i / width) + ") of " +
+                                   colour_names[c] + " is not a finite value with non-negative variances");
+        const double ulp = half[c] ? std::abs(value) * 0x1p-10 : 0.0;
+        image.mean[i][c] = value;
+        image.variance[i][c] = variance + ulp * ulp / 12;
+        image.sample_variance[i][c] = sample_variance;
+      }
+    return image;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read: " + e.what());
+  }
+}
+
+void write_float_exr(const std::string& path, int width, int height, const std::vector<std::string>& names,
+                     const std::vector<std::vector<float>>& planes) {
+  Imf::Header header(width, height);
+  Imf::FrameBuffer frame;
+  for (size_t k = 0; k < names.size(); ++k) {
+    header.channels().insert(names[k], Imf::Channel(Imf::FLOAT));
+    frame.insert(names[k], Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(planes[k].data())),
+                                      sizeof(float), sizeof(float) * size_t(width)));
+  }
+  write_atomically(path, header, {}, frame);
 }
 
 }  // namespace pmj

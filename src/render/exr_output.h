@@ -4,7 +4,8 @@
 //
 // Layers: R, G, B (the pixel mean), A.R/G/B and B.R/G/B (the class means), spp. The exact
 // accumulator state rides along as 32-bit integer channels, state.{A,B}.{R,G,B}.{hi,lo}
-// (the two halves of each double sum) and state.{A,B}.count, so that a render resumed
+// (the two halves of each double sum), state.{A,B}.count and state.squares.{R,G,B}.{hi,lo}
+// (the sum of squares), so that a render resumed
 // from the file continues bit for bit.
 #pragma once
 
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "film.h"
+#include "pixel_estimates.h"
 
 namespace pmj {
 
@@ -26,5 +28,17 @@ void write_exr(const std::string& path, const Film& film, const ImageMetadata& m
 // The film and the metadata of a file written by write_exr; throws std::runtime_error
 // naming the file and what is missing.
 Film read_exr_state(const std::string& path, ImageMetadata& metadata);
+
+// A reference image, kept small: R, G, B, variance.R/G/B (of each value) and
+// sample_variance.R/G/B (of one sample; see pixel_estimates.h), in half floats, and spp.
+void write_reference_exr(const std::string& path, const PixelEstimates& image, const ImageMetadata& metadata);
+
+// The estimates of a render's EXR (from its exact state) or of a reference EXR. A half
+// float value carries its own rounding in its variance: an ulp of 2^-10 relative, uniform.
+PixelEstimates read_pixel_estimates(const std::string& path, ImageMetadata& metadata);
+
+// Float planes under the given channel names, e.g. an error image; `planes[k]` is row-major.
+void write_float_exr(const std::string& path, int width, int height, const std::vector<std::string>& names,
+                     const std::vector<std::vector<float>>& planes);
 
 }  // namespace pmj

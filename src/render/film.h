@@ -1,5 +1,5 @@
 // Per-pixel accumulation of the box-filtered pixel integral: sums in double with integer
-// sample counts, for all samples and for each of the two classes.
+// sample counts for each of the two classes, and the sum of squares of all samples.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,12 @@ namespace pmj {
 struct PixelSums {
   glm::dvec3 sum[2]{};     // per class
   uint32_t count[2]{};     // per class
+  glm::dvec3 sum_squares{};
+  void add(int c, glm::dvec3 value) {
+    sum[c] += value;
+    ++count[c];
+    sum_squares += value * value;
+  }
   uint32_t samples() const { return count[0] + count[1]; }
   glm::dvec3 mean() const {
     uint32_t n = samples();

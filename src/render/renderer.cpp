@@ -1,10 +1,7 @@
 #include "renderer.h"
 
 #include <algorithm>
-#include <array>
 #include <mutex>
-#include <new>
-#include <type_traits>
 #include <tuple>
 
 #include <pmmintrin.h>
@@ -12,69 +9,13 @@
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
-#include "camera_rays.h"
+#include "pixel_radiance.h"
 
 namespace pmj {
 
 namespace {
 
 constexpr int max_logged_non_finite = 8;
-
-// The patterns of the pixel being rendered, built on first use: a dimension never drawn
-// costs nothing. One per tile, reused from pixel to pixel, so that starting a pixel costs
-// clearing a mask rather than constructing 64 patterns' worth of storage.
-template <class S>
-class PixelSamples {
-  using Pattern = typename S::Pattern;
-  static_assert(std::is_trivially_destructible_v<Pattern>);
-
- public:
-  explicit PixelSamples(const S& sequence) : sequence_(sequence) {}
-  void start_pixel(uint64_t domain) { domain_ = domain, made_ = 0; }
-  void start(uint32_t index) { index_ = index; }
-  Point2 get(uint32_t dimension) {
-    if (dimension >= cached) return sequence_.pattern(domain_, dimension).sample(index_);
-    return pattern(dimension).sample(index_);
-  }
-  // The class of the sample by its pixel pattern: the split adaptive sampling relies on.
-  int sample_class() { return pattern(dimensions::pixel).sample_class(index_); }
-
- private:
-  static constexpr uint32_t cached = 64;  // the bits of made_
-  union Slot {
-    Slot() {}  // left unconstructed until made_ says otherwise
-    Pattern pattern;
-  };
-
-  const Pattern& pattern(uint32_t dimension) {
-    if (!(made_ >> dimension & 1)) {
-      new (&slots_[dimension].pattern) Pattern(sequence_.pattern(domain_, dimension));
-      made_ |= uint64_t(1) << dimension;
-    }
-    return slots_[dimension].pattern;
-  }
-
-  const S& sequence_;
-  uint64_t domain_ = 0, made_ = 0;
-  uint32_t index_ = 0;
-  std::array<Slot, cached> slots_;
-};
-
-// Pixels are domains keyed by their coordinates, so a pixel keeps its samples whatever the
-// resolution of the image around it.
-uint64_t pixel_domain(int x, int y) { return uint64_t(uint32_t(y)) << 32 | uint32_t(x); }
-
-template <class S>
-glm::vec3 sample_radiance(const SceneView& view, const PathSettings& settings, PixelSamples<S>& samples,
-                          int width, int height, int x, int y, bool moving, PixelSampling pixel_sampling) {
-  Point2 pixel = pixel_sampling == PixelSampling::box ? samples.get(dimensions::pixel) : Point2{0.5f, 0.5f};
-  Point2 lens = view.scene.camera.aperture_radius > 0 ? samples.get(dimensions::lens) : Point2{0.5f, 0.5f};
-  // Static scenes draw no time: the dimension stays unused and nothing else shifts.
-  float time = moving ? samples.get(dimensions::time).x : 0.0f;
-  CameraRay ray = camera_ray(view.scene.camera, float(width) / float(height), (float(x) + pixel.x) / float(width),
-                             (float(y) + pixel.y) / float(height), lens, time);
-  return trace_path(view, ray.origin, ray.direction, samples, settings, time);
-}
 
 }  // namespace
 
@@ -114,8 +55,7 @@ PassStats render_pass(const SceneView& view, const Sequence& sequence, const Pat
                       if (bad.size() < max_logged_non_finite) bad.push_back({x, y, i});
                       continue;
                     }
-                    sums.sum[c] += glm::dvec3(l);
-                    ++sums.count[c];
+                    sums.add(c, glm::dvec3(l));
                   }
                 }
               std::lock_guard lock(stats_mutex);

@@ -10,6 +10,7 @@
 
 #include "film.h"
 #include "integrator.h"
+#include "pixel_radiance.h"
 #include "sequence.h"
 
 namespace pmj {
@@ -24,11 +25,6 @@ struct PassStats {
   uint64_t non_finite = 0;
   std::vector<NonFiniteSample> first_non_finite;  // the first few, in pixel order
 };
-
-// How a sample picks its position in the pixel: drawn from the pixel dimension (the box
-// filter's pixel integral), or always the centre, so that only the other dimensions vary
-// (the seed's area-light experiments).
-enum class PixelSampling { box, centre };
 
 // Adds samples [first, first + count) to every pixel of `film`.
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,

@@ -1,0 +1,119 @@
+#!/usr/bin/python3
+"""Render the reference images the regression tests and `pmjtrace compare` measure against.
+
+Each scene is rendered once at a high sample count with pmj02 (seed 1000, far from the seeds
+1..K that compare and the tests use, so that no test image shares a pattern with its
+reference) and reduced by `pmjtrace reference` to a small half-float EXR: R, G, B, the
+variance of each value (estimated from the two sample classes) and the variance of one
+sample (from the samples' spread, which `pmjtrace check` scales to the spp of the image it
+tests). The render settings, spp,
+time and the reference's predicted RMSE go to references.json beside the images (the tests
+read their settings from there) and to a README table.
+
+Usage:
+  scripts/make_references.py                       # every scene, 8192 spp
+  scripts/make_references.py --only cornell-box --spp 1024 --output-dir /tmp/refs
+"""
+
+import argparse
+import json
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from script_support import DEFAULT_PMJTRACE, Failure, int_at_least, run_pmjtrace, write_atomically
+
+ROOT = Path(__file__).resolve().parent.parent
+SEQUENCE, SEED = "pmj02", 1000
+
+# name: scene (relative to the repository), resolution, render flags, what the image is for.
+# The anchors use the conventions their Cycles and Mitsuba 3 figures were measured with:
+# 5 path segments and no Russian roulette.
+ANCHOR_FLAGS = ["--max-depth", "5", "--roulette-depth", "0"]
+SCENES = {
+    "cornell-box": ("scenes/cornell-box.gltf", "128x128", [], "regression"),
+    "teapots-checker": ("scenes/teapots-checker.gltf", "160x120", [], "regression"),
+    "teapots-textured": ("scenes/teapots-textured.gltf", "160x120", [], "regression"),
+    "teapots-arealight": ("scenes/teapots-arealight.gltf", "160x120", ["--fixed-pixel"], "regression"),
+    "dof": ("scenes/dof.gltf", "160x120", [], "regression"),
+    "motion-blur": ("scenes/motion-blur.gltf", "160x120", [], "regression"),
+    "anchor-cornell": ("scenes/anchors/cornell.gltf", "256x256", ANCHOR_FLAGS, "anchor"),
+    "anchor-smalllight": ("scenes/anchors/smalllight.gltf", "256x256", ANCHOR_FLAGS, "anchor"),
+    "anchor-checker": ("scenes/anchors/checker.gltf", "256x256", ANCHOR_FLAGS, "anchor"),
+}
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--only", help="comma-separated scene names (default: all): " + ", ".join(SCENES))
+    parser.add_argument("--spp", type=int_at_least(4), default=8192, help="samples per pixel (default: 8192)")
+    parser.add_argument("--threads", type=int_at_least(0), default=0, help="render threads (default: all cores)")
+    parser.add_argument("--output-dir", type=Path, default=ROOT / "tests" / "references")
+    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE)
+    args = parser.parse_args(argv)
+    names = args.only.split(",") if args.only else list(SCENES)
+    unknown = [n for n in names if n not in SCENES]
+    if unknown:
+        parser.error(f"--only: unknown scene {unknown[0]} (known: {', '.join(SCENES)})")
+    args.names = names
+    return args
+
+
+def make_reference(args, name, work):
+    scene, resolution, flags, role = SCENES[name]
+    full = Path(work) / f"{name}.exr"
+    render = ["render", str(ROOT / scene), "--res", resolution, "--spp", str(args.spp), "--sequence", SEQUENCE,
+              "--seed", str(SEED), "--threads", str(args.threads), "-o", str(full), *flags]
+    start = time.monotonic()
+    run_pmjtrace(args.pmjtrace, render)
+    seconds = time.monotonic() - start
+    output = args.output_dir / f"{name}.exr"
+    printed = run_pmjtrace(args.pmjtrace, ["reference", str(full), "-o", str(output)])
+    match = re.search(r"predicted RMSE of .*: (\S+)", printed)
+    if not match:
+        raise Failure(f"pmjtrace reference printed no predicted RMSE: {printed.strip()}")
+    return {"scene": scene, "resolution": resolution, "flags": flags, "role": role, "sequence": SEQUENCE,
+            "seed": SEED, "spp": args.spp, "seconds": round(seconds, 1), "threads": args.threads,
+            "predicted_rmse": float(match.group(1))}
+
+
+def readme(records):
+    lines = ["# Reference images", "",
+             "Written by `scripts/make_references.py`; `references.json` holds the same records and is what",
+             "the tests read. Each image is the mean of one render with the stated sequence, seed and spp,",
+             "in half floats, with `variance.R/G/B`, the variance of each value estimated from the two",
+             "sample classes, and `sample_variance.R/G/B`, the variance of one sample. The predicted RMSE",
+             "is the square root of the mean of `variance`: the reference's",
+             "own error, which adds in quadrature to the error of any image measured against it.", "",
+             "| name | scene | resolution | flags | sequence | seed | spp | seconds | predicted RMSE |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, r in records.items():
+        lines.append(f"| {name} | {r['scene']} | {r['resolution']} | {' '.join(r['flags'])} | {r['sequence']} | "
+                     f"{r['seed']} | {r['spp']} | {r['seconds']} | {r['predicted_rmse']:.2g} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv):
+    args = parse_args(argv)
+    args.output_dir.mkdir(parents=True, exist_ok=True)
+    record_file = args.output_dir / "references.json"
+    records = json.loads(record_file.read_text()) if record_file.exists() else {}
+    with tempfile.TemporaryDirectory() as work:
+        for name in args.names:
+            print(f"{name}: {args.spp} spp ...", flush=True)
+            records[name] = make_reference(args, name, work)
+            print(f"{name}: {records[name]['seconds']} s, predicted RMSE {records[name]['predicted_rmse']:.3g}",
+                  flush=True)
+            # Written after every scene, so that an interrupted run keeps what it finished.
+            ordered = {n: records[n] for n in SCENES if n in records}
+            write_atomically(record_file, (json.dumps(ordered, indent=2) + "\n").encode())
+            write_atomically(args.output_dir / "README.md", readme(ordered).encode())
+
+
+if __name__ == "__main__":
+    try:
+        main(sys.argv[1:])
+    except Failure as e:
+        sys.exit(f"make_references.py: error: {e}")

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Regression test of one scene against its reference image (tests/references/).
+
+Renders the scene with the settings its reference was made with (references.json), at
+256 spp with the random sequence, and runs `pmjtrace check`, which must pass. Its z-tests
+predict each pixel's variance as s^2/n, from the reference's per-sample variance s^2: with
+independent samples that is exact, so the tests hold at their stated significance (a
+stratified sequence's error is far smaller, which would leave a wrong image room to pass).
+
+With --bad, the scene is first changed the way a bug would change it, and the check must
+fail: `light` makes every emitter 10% brighter, `camera` moves the camera sideways by two
+pixels. This tests the comparator itself.
+
+When the check fails, the image, the reference and the error image are left in
+--failure-dir.
+
+Usage: reference_test.py PMJTRACE REPOSITORY NAME [--bad light|camera] [--failure-dir DIR]
+"""
+
+import argparse
+import json
+import math
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+SPP, SEQUENCE, SEED = 256, "random", 1
+
+
+def break_scene(scene, how, height):
+    """Rewrites the glTF file `scene`, rendered `height` pixels high, with the given defect."""
+    gltf = json.loads(scene.read_text())
+    if how == "light":
+        for material in gltf.get("materials", []):
+            if "emissiveFactor" in material:
+                material["emissiveFactor"] = [1.1 * c for c in material["emissiveFactor"]]
+    else:
+        node = next(n for n in gltf["nodes"] if "camera" in n)
+        camera = gltf["cameras"][node["camera"]]["perspective"]
+        distance = node["extras"]["focus_distance"]
+        # Two pixels at the focus distance, along the camera's x (its rotation is a yaw or none).
+        pixel = 2 * math.tan(camera["yfov"] / 2) * distance / height
+        x, y, z, w = node.get("rotation", [0, 0, 0, 1])
+        right = [1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)]
+        node["translation"] = [t + 2 * pixel * r for t, r in zip(node["translation"], right)]
+    scene.write_text(json.dumps(gltf))
+
+
+def run(args, *command):
+    return subprocess.run([str(args.pmjtrace), *command], capture_output=True, text=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("pmjtrace", type=Path)
+    parser.add_argument("repository", type=Path)
+    parser.add_argument("name")
+    parser.add_argument("--bad", choices=["light", "camera"])
+    parser.add_argument("--failure-dir", type=Path, default=Path("reference-failures"))
+    args = parser.parse_args()
+    references = args.repository / "tests" / "references"
+    record = json.loads((references / "references.json").read_text())[args.name]
+    with tempfile.TemporaryDirectory() as work:
+        work = Path(work)
+        scene = args.repository / record["scene"]
+        if args.bad:
+            copy = work / "scene"
+            shutil.copytree(scene.parent, copy)
+            scene = copy / scene.name
+            break_scene(scene, args.bad, int(record["resolution"].split("x")[1]))
+        image = work / f"{args.name}{'-' + args.bad if args.bad else ''}.exr"
+        rendered = run(args, "render", str(scene), "--res", record["resolution"], "--spp", str(SPP),
+                       "--sequence", SEQUENCE, "--seed", str(SEED), "-o", str(image), *record["flags"])
+        if rendered.returncode != 0:
+            sys.exit(f"render failed: {rendered.stderr.strip()}")
+        checked = run(args, "check", str(image), "--reference", str(references / f"{args.name}.exr"),
+                      "--failure-dir", str(args.failure_dir))
+        print(checked.stdout, end="")
+        if checked.returncode not in (0, 1):  # 1: the images differ; 2: an error
+            sys.exit(f"check failed to run: {checked.stderr.strip()}")
+        passed = checked.returncode == 0
+        if args.bad and passed:
+            sys.exit(f"the {args.bad} defect passed the check: the comparator cannot see it")
+        if not args.bad and not passed:
+            sys.exit(f"{args.name} does not match its reference; images in {args.failure_dir}")
+        print(f"{'defect detected' if args.bad else 'matches its reference'}")
+
+
+if __name__ == "__main__":
+    main()
