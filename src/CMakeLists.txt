@@ -8,6 +8,7 @@ target_link_libraries(pmjtrace_analysis PUBLIC samplers pmjtrace_render TBB::tbb
 
 # The renderer. OpenImageIO stays out of it: linking it costs ~0.18 s at every start.
 add_library(pmjtrace_render STATIC
+  render/adaptive.cpp
   render/exr_output.cpp
   render/gltf_scene.cpp
   render/lights.cpp

@@ -91,11 +91,8 @@ glm::dvec3 film_mean(const Film& film) {
 
 RendererFigures measure_renderer(const SceneView& view, const Sequence& sequence, const BenchSettings& s) {
   Film film(s.width, s.height);
-  uint32_t first = 0;  // every pass draws new samples, so the image mean keeps converging
-  auto pass = [&] {
-    render_pass(view, sequence, renderer_settings, film, first, s.spp);
-    first += s.spp;
-  };
+  // Every pass draws new samples, so the image mean keeps converging.
+  auto pass = [&] { render_pass(view, sequence, renderer_settings, film, s.spp); };
   const double samples = double(s.width) * s.height * s.spp;
   RendererFigures f;
   {
@@ -354,8 +351,10 @@ SamplingFigures measure_sampling(const SceneView& view, const std::string& name,
             }
           }
         f.draws_per_sample = double(drawn.size()) / samples - 1.0;
-        Film film(s.width, s.height);
-        f.render_rate = best_rate(s.seconds, samples, [&] { render_pass(view, sequence, renderer_settings, film, 0, s.spp); });
+        f.render_rate = best_rate(s.seconds, samples, [&] {
+          Film film(s.width, s.height);  // the samples recorded, not later ones
+          render_pass(view, sequence, renderer_settings, film, s.spp);
+        });
         f.draw_rate = best_rate(s.seconds, samples, [&] {
           uint32_t bits = 0;
           const uint16_t* next = drawn.data();

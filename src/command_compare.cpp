@@ -13,6 +13,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "adaptive.h"
 #include "commands.h"
 #include "exr_output.h"
 #include "gltf_scene.h"
@@ -32,6 +33,9 @@ struct CompareOptions {
   bool fixed_pixel = false;
   int max_depth = 5;
   int roulette_depth = 3;
+  std::vector<double> adaptive;  // thresholds
+  uint32_t min_spp = 16;
+  int adaptive_pool = 1;
   std::string csv;
 };
 
@@ -81,10 +85,23 @@ OIIO::ImageBuf film_image(const Film& film) {
 }
 
 struct Row {
-  std::string sequence;
-  uint32_t spp;
+  std::string sequence;  // "NAME/adaptive=T" for adaptive renders
+  double spp;            // their mean spp
   double rmse_mean, rmse_std, seconds_mean, samples_per_second, cpu_seconds_mean;
 };
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / double(v.size());
+}
+
+double standard_deviation(const std::vector<double>& v, double mean) {
+  if (v.size() < 2) return 0.0;
+  double sum = 0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / double(v.size() - 1));
+}
 
 void run_compare(const CompareOptions& o) {
   std::vector<uint32_t> spp = o.spp;
@@ -116,7 +133,7 @@ void run_compare(const CompareOptions& o) {
       for (size_t k = 0; k < spp.size(); ++k) {
         auto start = std::chrono::steady_clock::now();
         double start_cpu = cpu_seconds();
-        render_pass(view, sequence, settings, film, done, spp[k] - done, sampling);
+        render_pass(view, sequence, settings, film, spp[k] - done, sampling);
         elapsed += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         elapsed_cpu += cpu_seconds() - start_cpu;
         done = spp[k];
@@ -127,25 +144,39 @@ void run_compare(const CompareOptions& o) {
       }
     }
     for (size_t k = 0; k < spp.size(); ++k) {
-      auto mean = [](const std::vector<double>& v) {
-        double sum = 0;
-        for (double x : v) sum += x;
-        return sum / double(v.size());
-      };
-      double m = mean(rmse[k]), var = 0;
-      for (double x : rmse[k]) var += (x - m) * (x - m);
-      double sd = rmse[k].size() > 1 ? std::sqrt(var / double(rmse[k].size() - 1)) : 0.0;
+      double m = mean(rmse[k]), sd = standard_deviation(rmse[k], m);
       double t = mean(seconds[k]);
-      rows.push_back({name, spp[k], m, sd, t, double(spp[k]) * width * height / t, mean(cpu[k])});
+      rows.push_back({name, double(spp[k]), m, sd, t, double(spp[k]) * width * height / t, mean(cpu[k])});
+    }
+    // Adaptive renders up to the largest count, each from scratch: one row per threshold.
+    for (double threshold : o.adaptive) {
+      const AdaptiveSettings adaptive{threshold, o.min_spp, spp.back(), o.adaptive_pool};
+      std::vector<double> errors, times, cpus, samples;
+      for (uint32_t s = 0; s < o.seeds; ++s) {
+        Sequence sequence = make_sequence(name, s + 1);
+        Film film(width, height);
+        auto start = std::chrono::steady_clock::now();
+        double start_cpu = cpu_seconds();
+        while (adaptive_pass(view, sequence, settings, film, adaptive, sampling).samples > 0) {}
+        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        cpus.push_back(cpu_seconds() - start_cpu);
+        errors.push_back(OIIO::ImageBufAlgo::compare(film_image(film), reference, 0.0f, 0.0f).rms_error);
+        samples.push_back(double(film.samples()));
+      }
+      char label[64];
+      std::snprintf(label, sizeof label, "%s/adaptive=%g", name.c_str(), threshold);
+      double m = mean(errors), t = mean(times);
+      rows.push_back({label, mean(samples) / (double(width) * height), m, standard_deviation(errors, m), t,
+                      mean(samples) / t, mean(cpus)});
     }
   }
 
   std::printf("the reference's own predicted RMSE: %.3g\n", floor);
-  std::printf("%-12s %6s %12s %12s %10s %10s %12s\n", "sequence", "spp", "rmse", "rmse sd", "seconds", "cpu s",
+  std::printf("%-22s %8s %12s %12s %10s %10s %12s\n", "sequence", "spp", "rmse", "rmse sd", "seconds", "cpu s",
               "Msamples/s");
   for (const Row& r : rows)
-    std::printf("%-12s %6u %12.6g %12.3g %10.3f %10.3f %12.3f\n", r.sequence.c_str(), r.spp, r.rmse_mean, r.rmse_std,
-                r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6);
+    std::printf("%-22s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f\n", r.sequence.c_str(), r.spp, r.rmse_mean,
+                r.rmse_std, r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6);
   if (!o.csv.empty()) {
     std::string temporary = o.csv + ".partial";
     {
@@ -183,6 +214,18 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--max-depth", o->max_depth, "Maximum path segments")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--roulette-depth", o->roulette_depth, "Russian roulette after this many segments (0: off)")
       ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  cmd->add_option("--adaptive", o->adaptive,
+                  "Also render adaptively with these thresholds (up to the largest --spp); their rows give the "
+                  "mean spp")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-9, 1e9));
+  cmd->add_option("--min-spp", o->min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
+      ->check(CLI::Range(4u, 1u << 24))
+      ->check(multiple_of_four_validator())
+      ->capture_default_str();
+  cmd->add_option("--adaptive-pool", o->adaptive_pool, "Adaptive: average the error over (2r+1)^2 pixels (0: off)")
+      ->check(CLI::Range(0, 8))
       ->capture_default_str();
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] { run_compare(*o); });

@@ -1,4 +1,5 @@
 // `pmjtrace render`: progressive path tracing of a glTF scene into a multi-layer EXR.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <tbb/global_control.h>
 
 #include "commands.h"
+#include "adaptive.h"
 #include "exr_output.h"
 #include "gltf_scene.h"
 #include "image_decoding.h"
@@ -41,6 +43,11 @@ struct RenderOptions {
   std::string resume;
   std::string shutter;
   bool fixed_pixel = false;
+  double adaptive = 0;  // the threshold; 0: uniform sampling
+  uint32_t min_spp = 16;
+  uint32_t max_spp = 0;  // 0: --spp
+  int adaptive_pool = 1;
+  std::string png_spp;
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false;
 };
@@ -50,7 +57,14 @@ extern "C" void on_interrupt(int) { interrupted = true; }
 
 
 // A bar redrawn in place on a terminal; one plain line per pass otherwise (logs, pipes).
-void report_progress(bool terminal, int pass, uint32_t done, uint32_t total, double rate, double eta) {
+// `converged` < 0: uniform sampling, where every pixel has `done` samples.
+void report_progress(bool terminal, int pass, uint32_t done, uint32_t total, double rate, double eta,
+                     double converged) {
+  if (converged >= 0) {
+    std::fprintf(stderr, "%spass %d: %.1f%% of pixels converged, at most %u/%u spp, %.2f Msamples/s   %s",
+                 terminal ? "\r" : "", pass, 100 * converged, done, total, rate * 1e-6, terminal ? "" : "\n");
+    return;
+  }
   if (!terminal) {
     std::fprintf(stderr, "pass %d: %u/%u spp, %.2f Msamples/s, ETA %.1f s\n", pass, done, total, rate * 1e-6, eta);
     return;
@@ -77,7 +91,6 @@ std::string stored(const ImageMetadata& meta, const std::string& name, const std
 
 struct Resumed {
   Film film;
-  uint32_t spp;
   double seconds;  // render time so far
 };
 
@@ -104,13 +117,16 @@ Resumed resume_film(RenderOptions& o) {
     std::fprintf(stderr, "pmjtrace: warning: %s was rendered from %s, not %s\n", o.resume.c_str(), scene.c_str(),
                  o.scene.c_str());
   if (!o.gave_output) o.output = o.resume;
-  uint32_t spp = film.pixels.front().samples();
-  for (const auto& p : film.pixels)
-    if (p.samples() != spp) throw std::runtime_error(o.resume + ": cannot resume: pixels hold different sample counts");
+  // Adaptive sampling leaves pixels at different counts; a uniform render must not.
+  if (o.adaptive == 0)
+    for (const auto& p : film.pixels)
+      if (p.next != film.pixels.front().next)
+        throw std::runtime_error(o.resume + ": cannot resume: pixels hold different sample counts (an adaptive "
+                                 "render: resume it with --adaptive)");
   double seconds = 0;
   for (const auto& [key, value] : meta.numbers)
     if (key == "pmjtrace.renderTimeSeconds") seconds = value;
-  return {std::move(film), spp, seconds};
+  return {std::move(film), seconds};
 }
 
 Scene load_scene(const RenderOptions& o) {
@@ -154,29 +170,51 @@ void debug_sample(const RenderOptions& o, const SceneView& view, const Sequence&
   std::printf("pixel (%d, %d) sample %u: %.9g %.9g %.9g\n", x, y, index, l.x, l.y, l.z);
 }
 
-// Passes until o.spp, writing the EXR (and PNG) after each; `done` samples are in already.
+// Passes until o.spp (or, adaptively, until every pixel converges), writing the EXR (and
+// PNGs) after each; the film may hold samples already.
 void render_progressively(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
-                          const PathSettings& settings, Film& film, uint32_t done, double seconds_before) {
-  if (done >= o.spp) {
-    std::fprintf(stderr, "pmjtrace: %s already holds %u spp; nothing to do (raise --spp)\n", o.resume.c_str(), done);
+                          const PathSettings& settings, Film& film, double seconds_before) {
+  const bool adaptive = o.adaptive > 0;
+  const AdaptiveSettings adaptive_settings{o.adaptive, o.min_spp, o.max_spp ? o.max_spp : o.spp, o.adaptive_pool};
+  const uint32_t target = adaptive ? adaptive_settings.max_spp : o.spp;
+  auto most_samples = [&] {
+    uint32_t n = 0;
+    for (const auto& p : film.pixels) n = std::max(n, p.next);
+    return n;
+  };
+  if (!adaptive && most_samples() >= o.spp) {
+    std::fprintf(stderr, "pmjtrace: %s already holds %u spp; nothing to do (raise --spp)\n", o.resume.c_str(),
+                 most_samples());
     return;
   }
   std::signal(SIGINT, on_interrupt);
   const bool terminal = isatty(fileno(stderr));
   const double pixels = double(film.width) * film.height;
   auto start = std::chrono::steady_clock::now();
-  const uint32_t done_before = done;
-  uint64_t non_finite = 0;
-  for (int pass = 0; done < o.spp && !interrupted; ++pass) {
-    uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done);
-    count = std::min(count, o.spp - done);
-    PassStats stats = render_pass(view, sequence, settings, film, done, count, pixel_sampling(o));
-    done += count;
+  uint64_t non_finite = 0, samples = 0;
+  std::vector<float> errors;
+  for (int pass = 0; !interrupted; ++pass) {
+    PassStats stats;
+    double converged = -1;
+    if (adaptive) {
+      stats = adaptive_pass(view, sequence, settings, film, adaptive_settings, pixel_sampling(o));
+      if (stats.samples == 0) break;
+      errors = adaptive_errors(film, o.adaptive_pool);
+      converged = double(std::count_if(errors.begin(), errors.end(), [&](float e) { return e < o.adaptive; })) /
+                  double(errors.size());
+    } else {
+      const uint32_t done = most_samples();
+      if (done >= o.spp) break;
+      uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done);
+      stats = render_pass(view, sequence, settings, film, std::min(count, o.spp - done), pixel_sampling(o));
+    }
+    samples += stats.samples;
     non_finite += stats.non_finite;
     for (const auto& b : stats.first_non_finite)
       std::fprintf(stderr, "pmjtrace: warning: non-finite radiance at pixel (%d, %d) sample %u "
                    "(replay with --debug-sample %d,%d,%u)\n", b.x, b.y, b.index, b.x, b.y, b.index);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const uint32_t done = most_samples();
     ImageMetadata meta;
     meta.strings = {{"pmjtrace.sequence", o.sequence}, {"pmjtrace.seed", std::to_string(o.seed)},
                     {"pmjtrace.scene", o.scene}, {"pmjtrace.pixelSampling", o.fixed_pixel ? "centre" : "box"}};
@@ -184,10 +222,15 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
                     {"pmjtrace.renderTimeSeconds", seconds_before + seconds},
                     {"pmjtrace.shutterOpen", view.scene.shutter_open},
                     {"pmjtrace.shutterClose", view.scene.shutter_close}};
-    write_exr(o.output, film, meta);
+    if (adaptive) {
+      meta.numbers.emplace_back("pmjtrace.adaptiveThreshold", o.adaptive);
+      meta.numbers.emplace_back("pmjtrace.meanSpp", double(film.samples()) / pixels);
+    }
+    write_exr(o.output, film, meta, errors);
     if (!o.png.empty()) write_png_preview(o.png, film, o.exposure);
-    double rate = double(done - done_before) * pixels / seconds;
-    report_progress(terminal, pass + 1, done, o.spp, rate, (o.spp - done) * pixels / rate);
+    if (!o.png_spp.empty()) write_spp_heat_map(o.png_spp, film);
+    double rate = double(samples) / seconds;
+    report_progress(terminal, pass + 1, done, target, rate, (target - done) * pixels / rate, converged);
     if (o.time_limit > 0 && seconds >= o.time_limit) break;
   }
   if (terminal) std::fprintf(stderr, "\n");
@@ -195,7 +238,7 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
     std::fprintf(stderr, "pmjtrace: warning: %llu non-finite samples were not accumulated\n",
                  (unsigned long long)non_finite);
   if (interrupted) {
-    std::fprintf(stderr, "pmjtrace: interrupted; %s holds %u spp\n", o.output.c_str(), done);
+    std::fprintf(stderr, "pmjtrace: interrupted; %s holds %u spp\n", o.output.c_str(), most_samples());
     throw ExitStatus{130};
   }
 }
@@ -219,7 +262,7 @@ void run_render(RenderOptions o) {
   SceneView view{scene, tracer, lights};
   if (!o.debug_sample.empty()) return debug_sample(o, view, sequence, settings, width, height);
   Film film = resumed ? std::move(resumed->film) : Film(width, height);
-  render_progressively(o, view, sequence, settings, film, resumed ? resumed->spp : 0, resumed ? resumed->seconds : 0);
+  render_progressively(o, view, sequence, settings, film, resumed ? resumed->seconds : 0);
 }
 
 }  // namespace
@@ -254,6 +297,20 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--debug-sample", o->debug_sample, "Print the radiance of one sample: x,y,i");
   cmd->add_flag("--fixed-pixel", o->fixed_pixel,
                 "Sample every pixel at its centre: only the lens, time, light and BSDF dimensions vary");
+  cmd->add_option("--adaptive", o->adaptive,
+                  "Adaptive sampling: pixels stop once their error estimate (from the two sample classes, "
+                  "relative to brightness as Cycles' noise threshold) falls below this")
+      ->check(CLI::Range(1e-9, 1e9));
+  cmd->add_option("--min-spp", o->min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
+      ->check(CLI::Range(4u, 1u << 24))
+      ->check(multiple_of_four_validator())
+      ->capture_default_str();
+  cmd->add_option("--max-spp", o->max_spp, "Adaptive: most samples a pixel gets (default: --spp)")
+      ->check(CLI::Range(4u, 1u << 24));
+  cmd->add_option("--adaptive-pool", o->adaptive_pool, "Adaptive: average the error over (2r+1)^2 pixels (0: off)")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str();
+  cmd->add_option("--png-spp", o->png_spp, "Also write a heat map of the sample counts as PNG");
   cmd->add_option("--resume", o->resume,
                   "Continue the render stored in this EXR (its sequence, seed and size; written back "
                   "to it unless -o is given)");
@@ -263,6 +320,11 @@ void add_render_command(CLI::App& app) {
     options.gave_seed = cmd->count("--seed") > 0;
     options.gave_resolution = cmd->count("--res") > 0;
     options.gave_output = cmd->count("--output") > 0;
+    const bool adaptive_options = cmd->count("--min-spp") || cmd->count("--max-spp") || cmd->count("--adaptive-pool");
+    if (adaptive_options && options.adaptive == 0)
+      throw std::runtime_error("--min-spp, --max-spp and --adaptive-pool need --adaptive");
+    if (options.adaptive > 0 && options.min_spp > (options.max_spp ? options.max_spp : options.spp))
+      throw std::runtime_error("--min-spp " + std::to_string(options.min_spp) + " exceeds the most samples a pixel gets");
     run_render(std::move(options));
   });
 }

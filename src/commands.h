@@ -27,6 +27,9 @@ CLI::Validator sequence_validator();
 // "WIDTHxHEIGHT" with both in 1..16384; throws naming --res otherwise.
 std::pair<int, int> parse_resolution(const std::string& text);
 
+// A validator for sample counts that keep the two classes equal: multiples of 4.
+CLI::Validator multiple_of_four_validator();
+
 // A validator for seeds: non-negative integers (CLI11 would wrap "-3" around silently).
 CLI::Validator seed_validator();
 

@@ -31,6 +31,11 @@ std::pair<int, int> parse_resolution(const std::string& text) {
   return {w, h};
 }
 
+CLI::Validator multiple_of_four_validator() {
+  return CLI::Validator([](std::string& t) -> std::string { return std::stoul(t) % 4 ? "must be a multiple of 4" : ""; },
+                        "MULTIPLE OF 4");
+}
+
 CLI::Validator seed_validator() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -76,7 +76,7 @@ TEST_F(Furnace, MatchesTheClosedFormAtFiniteDepth) {
   for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light_only, LightStrategy::bsdf_only})
     for (const auto& name : test::all_sequence_names()) {
       Film film(8, 8);
-      render_pass(s.view(), make_sequence(name, 3), {depth, 0, strategy}, film, 0, 64);
+      render_pass(s.view(), make_sequence(name, 3), {depth, 0, strategy}, film, 64);
       auto [mean, se] = image_mean(film);
       EXPECT_NEAR(mean, expected, 4 * se + 1e-4 * expected)
           << name << ", strategy " << int(strategy) << ", standard error " << se;
@@ -88,7 +88,7 @@ TEST_F(Furnace, MatchesTheClosedFormWithRussianRoulette) {
   const double expected = emission / (1 - albedo);  // a^64 is far below the tolerance
   for (const char* name : {"random", "pmj02", "sobol-owen"}) {
     Film film(8, 8);
-    render_pass(s.view(), make_sequence(name, 5), {64, 1, LightStrategy::mis}, film, 0, 256);
+    render_pass(s.view(), make_sequence(name, 5), {64, 1, LightStrategy::mis}, film, 256);
     auto [mean, se] = image_mean(film);
     EXPECT_NEAR(mean, expected, 4 * se + 1e-4 * expected) << name << ", standard error " << se;
   }
@@ -104,7 +104,7 @@ TEST_F(Furnace, NonFiniteRadianceIsCountedNotAccumulated) {
                                                           {{glm::vec3(albedo), glm::vec3(3e38f)}}, &camera));
   LoadedScene s = load(hot);
   Film film(4, 4);
-  PassStats stats = render_pass(s.view(), make_sequence("pmj02", 1), {4, 0, LightStrategy::mis}, film, 0, 8);
+  PassStats stats = render_pass(s.view(), make_sequence("pmj02", 1), {4, 0, LightStrategy::mis}, film, 8);
   EXPECT_EQ(stats.non_finite, 4u * 4u * 8u);
   ASSERT_FALSE(stats.first_non_finite.empty());
   EXPECT_EQ(stats.first_non_finite.front().x, 0);
@@ -128,7 +128,7 @@ bool same_film(const Film& a, const Film& b) {
     const auto& p = a.pixels[i];
     const auto& q = b.pixels[i];
     if (std::memcmp(&p.sum, &q.sum, sizeof p.sum) || p.count[0] != q.count[0] || p.count[1] != q.count[1] ||
-        std::memcmp(&p.sum_squares, &q.sum_squares, sizeof p.sum_squares))
+        std::memcmp(&p.sum_squares, &q.sum_squares, sizeof p.sum_squares) || p.next != q.next)
       return false;
   }
   return true;
@@ -142,13 +142,13 @@ TEST_F(Furnace, BitIdenticalAcrossThreadsAndPasses) {
   Film one_thread(16, 16), two_threads(16, 16), resumed(16, 16);
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    render_pass(s.view(), seq, settings, one_thread, 0, 64);
+    render_pass(s.view(), seq, settings, one_thread, 64);
   }
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    render_pass(s.view(), seq, settings, two_threads, 0, 64);
-    render_pass(s.view(), seq, settings, resumed, 0, 16);
-    render_pass(s.view(), seq, settings, resumed, 16, 48);
+    render_pass(s.view(), seq, settings, two_threads, 64);
+    render_pass(s.view(), seq, settings, resumed, 16);
+    render_pass(s.view(), seq, settings, resumed, 48);
   }
   EXPECT_TRUE(same_film(one_thread, two_threads));
   EXPECT_TRUE(same_film(one_thread, resumed));
@@ -161,8 +161,8 @@ TEST_F(Furnace, ResumedFromTheFileEqualsOneShot) {
   Sequence seq = make_sequence("sobol-owen", 4);
   PathSettings settings{5, 2, LightStrategy::mis};
   Film one_shot(12, 10), partial(12, 10);
-  render_pass(s.view(), seq, settings, one_shot, 0, 64);
-  render_pass(s.view(), seq, settings, partial, 0, 16);
+  render_pass(s.view(), seq, settings, one_shot, 64);
+  render_pass(s.view(), seq, settings, partial, 16);
   std::string exr = (dir.path() / "partial.exr").string();
   write_exr(exr, partial, {{{"pmjtrace.sequence", "sobol-owen"}}, {{"pmjtrace.spp", 16.0}}});
   ImageMetadata meta;
@@ -170,7 +170,7 @@ TEST_F(Furnace, ResumedFromTheFileEqualsOneShot) {
   ASSERT_EQ(resumed.width, 12);
   ASSERT_EQ(resumed.height, 10);
   EXPECT_TRUE(same_film(resumed, partial));
-  render_pass(s.view(), seq, settings, resumed, 16, 48);
+  render_pass(s.view(), seq, settings, resumed, 48);
   EXPECT_TRUE(same_film(resumed, one_shot));
   bool found = false;
   for (const auto& [k, v] : meta.strings) found = found || (k == "pmjtrace.sequence" && v == "sobol-owen");
@@ -190,8 +190,8 @@ TEST(PixelSampling, CentreSamplesOnlyThePixelCentre) {
   LoadedScene s = load(dir.file("edge.gltf", test::gltf_json({emitter}, {{glm::vec3(0), glm::vec3(1)}}, &camera)));
   Sequence seq = make_sequence("pmj02", 1);
   Film centre(10, 10), box(10, 10);
-  render_pass(s.view(), seq, {1, 0, LightStrategy::mis}, centre, 0, 16, PixelSampling::centre);
-  render_pass(s.view(), seq, {1, 0, LightStrategy::mis}, box, 0, 16, PixelSampling::box);
+  render_pass(s.view(), seq, {1, 0, LightStrategy::mis}, centre, 16, PixelSampling::centre);
+  render_pass(s.view(), seq, {1, 0, LightStrategy::mis}, box, 16, PixelSampling::box);
   for (int y = 0; y < 10; ++y)
     for (int x = 0; x < 10; ++x) {
       // Pixel x covers image x in [-1 + 0.2 x, -0.8 + 0.2 x]; its centre is lit when < -0.35.
@@ -222,7 +222,7 @@ TEST(DepthOfField, PointEmitterImagesToTheCircleOfConfusion) {
   LoadedScene s = load(dir.file("dof.gltf", test::gltf_json({emitter}, {{glm::vec3(0), glm::vec3(1)}}, &camera)));
   Film film(size, size);
   const int spp = 256;
-  render_pass(s.view(), make_sequence("pmj02", 1), {1, 0, LightStrategy::mis}, film, 0, spp);
+  render_pass(s.view(), make_sequence("pmj02", 1), {1, 0, LightStrategy::mis}, film, spp);
 
   const double pixels_per_tan = size / 2 / 0.1;
   const double radius = aperture * std::abs(depth - focus) / (depth * focus) * pixels_per_tan;
@@ -279,7 +279,7 @@ TEST(MotionBlur, MovingEmitterOrCameraStreaksIntoABox) {
     LoadedScene s = load(dir.file(name, test::gltf_json({emitter}, {{glm::vec3(0), glm::vec3(1)}}, &camera)));
     EXPECT_EQ(s.scene.moving(), moves != Moves::nothing);
     Film film(size, size);
-    render_pass(s.view(), make_sequence("pmj02", 2), {1, 0, LightStrategy::mis}, film, 0, spp);
+    render_pass(s.view(), make_sequence("pmj02", 2), {1, 0, LightStrategy::mis}, film, spp);
     Moments m;
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {

@@ -55,6 +55,7 @@ Planes layout(size_t n) {
     p.add(std::string("state.squares.") + c + ".hi", Imf::UINT, n);
     p.add(std::string("state.squares.") + c + ".lo", Imf::UINT, n);
   }
+  p.add("state.next", Imf::UINT, n);
   return p;
 }
 
@@ -107,9 +108,14 @@ std::pair<int, int> image_size(const Imf::Header& header) {
 
 }  // namespace
 
-void write_exr(const std::string& path, const Film& film, const ImageMetadata& metadata) {
+void write_exr(const std::string& path, const Film& film, const ImageMetadata& metadata,
+               std::span<const float> error) {
   const size_t n = size_t(film.width) * film.height;
   Planes planes = layout(n);
+  if (!error.empty()) {
+    uint32_t* plane = planes.add("error", Imf::FLOAT, n);
+    for (size_t i = 0; i < n; ++i) plane[i] = std::bit_cast<uint32_t>(error[i]);
+  }
   for (size_t i = 0; i < n; ++i) {
     const PixelSums& p = film.pixels[i];
     glm::dvec3 values[3] = {p.mean(), p.class_mean(0), p.class_mean(1)};
@@ -130,6 +136,7 @@ void write_exr(const std::string& path, const Film& film, const ImageMetadata& m
       planes.data[k++][i] = uint32_t(bits >> 32);
       planes.data[k++][i] = uint32_t(bits);
     }
+    planes.data[k++][i] = p.next;
   }
   Imf::Header header(film.width, film.height);
   for (size_t k = 0; k < planes.names.size(); ++k) header.channels().insert(planes.names[k], Imf::Channel(planes.types[k]));
@@ -164,6 +171,7 @@ Film read_exr_state(const std::string& path, ImageMetadata& metadata) {
         uint64_t hi = planes.data[k++][i], lo = planes.data[k++][i];
         p.sum_squares[c] = std::bit_cast<double>(hi << 32 | lo);
       }
+      p.next = planes.data[k++][i];
     }
     read_metadata(header, metadata);
     return film;

@@ -5,10 +5,11 @@
 // Layers: R, G, B (the pixel mean), A.R/G/B and B.R/G/B (the class means), spp. The exact
 // accumulator state rides along as 32-bit integer channels, state.{A,B}.{R,G,B}.{hi,lo}
 // (the two halves of each double sum), state.{A,B}.count and state.squares.{R,G,B}.{hi,lo}
-// (the sum of squares), so that a render resumed
+// (the sum of squares) and state.next (each pixel's next sample index), so that a render resumed
 // from the file continues bit for bit.
 #pragma once
 
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,7 +24,10 @@ struct ImageMetadata {
   std::vector<std::pair<std::string, double>> numbers;
 };
 
-void write_exr(const std::string& path, const Film& film, const ImageMetadata& metadata);
+// With `error` (one value per pixel, row-major) the file gains the layer `error`: adaptive
+// sampling's estimate.
+void write_exr(const std::string& path, const Film& film, const ImageMetadata& metadata,
+               std::span<const float> error = {});
 
 // The film and the metadata of a file written by write_exr; throws std::runtime_error
 // naming the file and what is missing.

@@ -13,6 +13,7 @@ struct PixelSums {
   glm::dvec3 sum[2]{};     // per class
   uint32_t count[2]{};     // per class
   glm::dvec3 sum_squares{};
+  uint32_t next = 0;  // the index of the pixel's next sample (a non-finite one is skipped)
   void add(int c, glm::dvec3 value) {
     sum[c] += value;
     ++count[c];
@@ -32,6 +33,11 @@ struct Film {
   Film(int w, int h) : width(w), height(h), pixels(size_t(w) * h) {}
   PixelSums& at(int x, int y) { return pixels[size_t(y) * width + x]; }
   const PixelSums& at(int x, int y) const { return pixels[size_t(y) * width + x]; }
+  uint64_t samples() const {
+    uint64_t n = 0;
+    for (const PixelSums& p : pixels) n += p.samples();
+    return n;
+  }
 };
 
 }  // namespace pmj

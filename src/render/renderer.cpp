@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <stdexcept>
 #include <tuple>
 
 #include <pmmintrin.h>
@@ -13,21 +14,22 @@
 
 namespace pmj {
 
-namespace {
-
-constexpr int max_logged_non_finite = 8;
-
-}  // namespace
-
 // Doing it in every worker also keeps the arithmetic the same on every thread.
 void set_render_float_modes() {
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
-PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
-                      Film& film, uint32_t first, uint32_t count, PixelSampling pixel_sampling) {
+namespace {
+
+constexpr int max_logged_non_finite = 8;
+
+// `count_of(i)`: the samples pixel i (row-major) gets.
+template <class CountOf>
+PassStats render_pixels(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
+                        PixelSampling pixel_sampling, CountOf count_of) {
   PassStats stats;
+  uint64_t drawn = 0;
   const bool moving = view.scene.moving();
   std::mutex stats_mutex;
   std::vector<NonFiniteSample> bad_all;
@@ -38,13 +40,18 @@ PassStats render_pass(const SceneView& view, const Sequence& sequence, const Pat
             tbb::blocked_range2d<int>(0, film.height, 16, 0, film.width, 16),
             [&](const tbb::blocked_range2d<int>& tile) {
               set_render_float_modes();
-              uint64_t non_finite = 0;
+              uint64_t non_finite = 0, tile_samples = 0;
               std::vector<NonFiniteSample> bad;
               PixelSamples<S> samples(seq);
               for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
                 for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+                  const uint32_t count = count_of(size_t(y) * film.width + x);
+                  if (count == 0) continue;
                   samples.start_pixel(pixel_domain(x, y));
                   PixelSums& sums = film.at(x, y);
+                  const uint32_t first = sums.next;
+                  sums.next += count;
+                  tile_samples += count;
                   for (uint32_t i = first; i < first + count; ++i) {
                     samples.start(i);
                     glm::vec3 l = sample_radiance(view, settings, samples, film.width, film.height, x, y, moving,
@@ -60,6 +67,7 @@ PassStats render_pass(const SceneView& view, const Sequence& sequence, const Pat
                 }
               std::lock_guard lock(stats_mutex);
               stats.non_finite += non_finite;
+              drawn += tile_samples;
               bad_all.insert(bad_all.end(), bad.begin(), bad.end());
             });
       },
@@ -70,8 +78,21 @@ PassStats render_pass(const SceneView& view, const Sequence& sequence, const Pat
   });
   if (bad_all.size() > max_logged_non_finite) bad_all.resize(max_logged_non_finite);
   stats.first_non_finite = std::move(bad_all);
-  stats.samples = uint64_t(film.width) * film.height * count;
+  stats.samples = drawn;
   return stats;
+}
+
+}  // namespace
+
+PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
+                      uint32_t count, PixelSampling pixel_sampling) {
+  return render_pixels(view, sequence, settings, film, pixel_sampling, [count](size_t) { return count; });
+}
+
+PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
+                      std::span<const uint32_t> counts, PixelSampling pixel_sampling) {
+  if (counts.size() != film.pixels.size()) throw std::invalid_argument("render_pass: a count per pixel is needed");
+  return render_pixels(view, sequence, settings, film, pixel_sampling, [counts](size_t i) { return counts[i]; });
 }
 
 glm::vec3 render_sample(const SceneView& view, const Sequence& sequence, const PathSettings& settings,

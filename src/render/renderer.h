@@ -1,10 +1,10 @@
-// Rendering passes: every pixel receives samples [first, first + count) of its own
-// patterns. A sample is a pure function of (scene, sequence, seed, pixel, index), and each
-// pixel adds its samples in index order, so the image does not depend on the thread count
-// or the pass structure.
+// Rendering passes: a pixel receives the next samples of its own patterns. A sample is a
+// pure function of (scene, sequence, seed, pixel, index), and each pixel adds its samples
+// in index order, so the image does not depend on the thread count or the pass structure.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,10 +26,14 @@ struct PassStats {
   std::vector<NonFiniteSample> first_non_finite;  // the first few, in pixel order
 };
 
-// Adds samples [first, first + count) to every pixel of `film`.
+// Adds `count` samples to every pixel of `film`, each continuing its own index: pixel p
+// gets samples [p.next, p.next + count).
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
-                      Film& film, uint32_t first, uint32_t count,
-                      PixelSampling pixel_sampling = PixelSampling::box);
+                      Film& film, uint32_t count, PixelSampling pixel_sampling = PixelSampling::box);
+
+// The same with a count per pixel (row-major; 0 leaves a pixel alone): adaptive sampling.
+PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
+                      Film& film, std::span<const uint32_t> counts, PixelSampling pixel_sampling = PixelSampling::box);
 
 // Flush-to-zero and denormals-are-zero, as Embree wants them in every thread that traces
 // (render_pass sets them in its workers; call it in any other tracing thread).

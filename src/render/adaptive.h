@@ -1,0 +1,47 @@
+// Adaptive sampling from the two classes' independent estimates of every pixel.
+//
+// A pixel's error is measured as Cycles measures its half buffer: the difference between
+// the mean of all samples, I, and the mean of class A alone, summed over the channels and
+// divided by 1e-4 plus the square root of the brightness b = I.r + I.g + I.b (with equal
+// classes |I - A| is half the class difference). Unlike Cycles, which divides by b itself
+// above b = 1, the square root holds at every brightness: where noise grows with
+// brightness, stopping at a threshold on error / sqrt(b) spends samples roughly in
+// proportion to each pixel's noise, which is what minimises the image's squared error,
+// and it keeps sampling the bright edges of lights that dominate it.
+//
+// One pixel's difference is a one-sample estimate, often low by chance. So the error is
+// the larger of the pixel's own and its mean over a small window: a pixel stops only when
+// it and its neighbourhood look converged. Pixels whose error is below the threshold stop;
+// every pixel next to one that goes on goes on too (a one-pixel dilation), so that an edge
+// is not frozen early.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "film.h"
+#include "renderer.h"
+
+namespace pmj {
+
+struct AdaptiveSettings {
+  double threshold = 0.01;
+  uint32_t min_spp = 16;   // every pixel gets these before any stops; a multiple of 4
+  uint32_t max_spp = 1024;
+  int pool_radius = 1;     // the window is (2r + 1)^2 pixels; 0: the pixel's own error
+};
+
+// Per pixel, row-major; +inf where a class is still empty.
+std::vector<float> adaptive_errors(const Film& film, int pool_radius);
+
+// How many samples each pixel gets next: none once it has converged (and no neighbour is
+// unconverged) or reached max_spp; up to min_spp first; then a quarter of what it has,
+// rounded down to a multiple of 4 so that the classes stay equal, and at least 4.
+std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s);
+
+// One adaptive pass: the counts above, rendered. No samples drawn means the render is done.
+PassStats adaptive_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
+                        const AdaptiveSettings& adaptive, PixelSampling pixel_sampling);
+
+}  // namespace pmj
