@@ -1,5 +1,6 @@
 // `pmjtrace reference` turns a long render into a small reference image; `pmjtrace check`
 // decides whether a render matches one (image_comparison.h), writing the evidence when not.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -78,6 +79,12 @@ void check(const CheckOptions& o) {
               100 * o.settings.min_pixel_pass, c.pixel_alpha);
   std::printf("RMSE: %.6g (expected %.6g, bound %.6g; the reference's own %.3g)\n", c.rmse, c.expected_rmse,
               c.rmse_bound, c.reference_rmse);
+  if (!std::isinf(image.variance.front().x)) {
+    ClassCalibration k = calibrate_classes(image, reference, 4);
+    auto [lo, hi] = std::minmax_element(k.region_ratios.begin(), k.region_ratios.end());
+    std::printf("class estimate: predicted RMSE %.6g, measured %.6g (less the reference's), ratio %.3f; "
+                "over 4x4 regions %.3f to %.3f\n", k.predicted_rmse, k.measured_rmse, k.ratio, *lo, *hi);
+  }
   if (pixels_ok && rmse_ok) {
     std::printf("PASS\n");
     return;

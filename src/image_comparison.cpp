@@ -64,4 +64,39 @@ ImageComparison compare_images(const PixelEstimates& image, const PixelEstimates
   return result;
 }
 
+ClassCalibration calibrate_classes(const PixelEstimates& image, const PixelEstimates& reference, int regions) {
+  if (image.width != reference.width || image.height != reference.height)
+    throw std::invalid_argument("calibrate_classes: the images differ in size");
+  struct Sums {
+    double predicted = 0, squared_error = 0, reference = 0;
+    double ratio(double* predicted_rmse = nullptr, double* measured_rmse = nullptr) const {
+      const double measured = std::sqrt(std::max(0.0, squared_error - this->reference));
+      if (predicted_rmse) *predicted_rmse = std::sqrt(predicted);
+      if (measured_rmse) *measured_rmse = measured;
+      return std::sqrt(predicted) / measured;
+    }
+  };
+  Sums all;
+  std::vector<Sums> blocks(size_t(regions) * regions);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const size_t i = size_t(y) * image.width + x;
+      Sums& block = blocks[size_t(y * regions / image.height) * regions + size_t(x * regions / image.width)];
+      for (int c = 0; c < 3; ++c) {
+        const double d = image.mean[i][c] - reference.mean[i][c];
+        for (Sums* s : {&all, &block}) {
+          s->predicted += image.variance[i][c];
+          s->squared_error += d * d;
+          s->reference += reference.variance[i][c];
+        }
+      }
+    }
+  ClassCalibration c;
+  const double values = 3.0 * double(image.mean.size());
+  for (double* v : {&all.predicted, &all.squared_error, &all.reference}) *v /= values;
+  c.ratio = all.ratio(&c.predicted_rmse, &c.measured_rmse);
+  for (const Sums& b : blocks) c.region_ratios.push_back(b.ratio());  // a ratio of sums: no need to normalise
+  return c;
+}
+
 }  // namespace pmj

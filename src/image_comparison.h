@@ -40,4 +40,15 @@ struct ImageComparison {
 ImageComparison compare_images(const PixelEstimates& image, const PixelEstimates& reference,
                                const ComparisonSettings& settings);
 
+// How well the image's own two classes predict its error: the RMSE their variances
+// predict over the RMSE measured against the reference (less the reference's own
+// predicted error, in quadrature), over the whole image and over each of the `regions` x
+// `regions` blocks of it. 1 is a perfect estimate; above 1 the classes overstate the error.
+struct ClassCalibration {
+  double predicted_rmse = 0, measured_rmse = 0;
+  double ratio = 0;                   // predicted over measured, whole image
+  std::vector<double> region_ratios;  // row-major blocks
+};
+ClassCalibration calibrate_classes(const PixelEstimates& image, const PixelEstimates& reference, int regions);
+
 }  // namespace pmj

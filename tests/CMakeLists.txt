@@ -1,4 +1,5 @@
 add_executable(pmjtrace_tests
+  test_adaptive.cpp
   test_bits.cpp
   test_classes.cpp
   test_convergence.cpp

@@ -42,8 +42,11 @@ std::vector<float> adaptive_errors(const Film& film, int pool_radius) {
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s) {
   const int w = film.width, h = film.height;
   std::vector<uint8_t> unconverged(film.pixels.size());
-  for (size_t i = 0; i < unconverged.size(); ++i)
-    unconverged[i] = film.pixels[i].next < s.min_spp || !(errors[i] < s.threshold);
+  // A pixel at the maximum counts as converged: it cannot take more, nor keep others going.
+  for (size_t i = 0; i < unconverged.size(); ++i) {
+    const uint32_t n = film.pixels[i].next;
+    unconverged[i] = n < s.min_spp || (!(errors[i] < s.threshold) && n < s.max_spp);
+  }
   std::vector<uint32_t> counts(film.pixels.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

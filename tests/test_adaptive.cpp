@@ -1,0 +1,138 @@
+// Adaptive sampling: which pixels get samples, and an adaptive render's invariants.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <tbb/global_control.h>
+
+#include "adaptive.h"
+#include "gltf_builder.h"
+#include "gltf_scene.h"
+
+namespace pmj {
+namespace {
+
+// A film of w x h pixels, each with n samples split evenly, class A's mean `a` and B's `b`.
+Film film_of(int w, int h, uint32_t n, double a, double b) {
+  Film film(w, h);
+  for (PixelSums& p : film.pixels) {
+    p.sum[0] = glm::dvec3(a * (n / 2)), p.sum[1] = glm::dvec3(b * (n - n / 2));
+    p.count[0] = n / 2, p.count[1] = n - n / 2, p.next = n;
+  }
+  return film;
+}
+
+TEST(AdaptiveErrors, AreTheNormalisedHalfBufferDifference) {
+  // I = 0.3 per channel, A = 0.2: |I - A| summed is 0.3; brightness 0.9.
+  Film film = film_of(1, 1, 8, 0.2, 0.4);
+  EXPECT_NEAR(adaptive_errors(film, 0)[0], 0.3 / (1e-4 + std::sqrt(0.9)), 1e-6);
+  // Above a brightness of 1 the square root still holds (Cycles divides by b there).
+  Film bright = film_of(1, 1, 8, 2.0, 4.0);
+  EXPECT_NEAR(adaptive_errors(bright, 0)[0], 3.0 / (1e-4 + std::sqrt(9.0)), 1e-6);
+  EXPECT_TRUE(std::isinf(adaptive_errors(film_of(1, 1, 1, 0.2, 0.4), 0)[0]));  // class B empty
+}
+
+// The window takes the larger of the pixel's own error and the window's mean: a noisy
+// pixel among calm ones keeps its own; a calm one among noisy ones takes theirs.
+TEST(AdaptiveErrors, PoolingNeverLowersAPixel) {
+  Film film = film_of(3, 3, 8, 0.5, 0.5);
+  film.at(1, 1) = film_of(1, 1, 8, 0.2, 0.8).pixels[0];
+  std::vector<float> own = adaptive_errors(film, 0), pooled = adaptive_errors(film, 1);
+  EXPECT_EQ(pooled[4], own[4]);
+  EXPECT_GT(pooled[0], 0.0f);
+  EXPECT_NEAR(pooled[0], own[4] / 4, 1e-6);  // the corner's window holds 4 pixels
+  EXPECT_EQ(own[0], 0.0f);
+}
+
+TEST(NextPassCounts, MinimumFirstThenAQuarterInMultiplesOfFourUpToTheMaximum) {
+  AdaptiveSettings s{0.01, 16, 100, 0};
+  Film empty(2, 1);
+  std::vector<float> unknown(2, INFINITY);
+  EXPECT_EQ(next_pass_counts(empty, unknown, s), (std::vector<uint32_t>{16, 16}));
+  Film film = film_of(2, 1, 16, 0.2, 0.4);
+  film.pixels[1].next = 96;
+  // 16 / 4 = 4; 96 / 4 = 24, cut to the 4 left before 100.
+  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s), (std::vector<uint32_t>{4, 4}));
+  film.pixels[0].next = 52;  // a quarter is 13: 12 keeps the classes equal
+  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[0], 12u);
+  film.pixels[1].next = 100;
+  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[1], 0u);
+}
+
+// One unconverged pixel keeps its 3x3 neighbourhood going and no more.
+TEST(NextPassCounts, DilateTheUnconvergedByOnePixel) {
+  Film film = film_of(5, 5, 16, 0.5, 0.5);
+  std::vector<float> errors(25, 0.0f);
+  errors[2 * 5 + 3] = 1.0f;  // pixel (3, 2)
+  std::vector<uint32_t> counts = next_pass_counts(film, errors, {0.01, 16, 1024, 0});
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x)
+      EXPECT_EQ(counts[size_t(y) * 5 + x] > 0, std::abs(x - 3) <= 1 && std::abs(y - 2) <= 1) << x << "," << y;
+}
+
+// Inside an emitting sphere of albedo 0.5, paths of one segment see a constant 1 (a flat
+// image: every pixel converges at the minimum), longer ones are noisy.
+class AdaptiveRender : public testing::Test {
+ protected:
+  test::TemporaryDirectory dir{"adaptive"};
+  Scene scene;
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<Lights> lights;
+
+  void SetUp() override {
+    test::TestCamera camera;
+    camera.position = {0, 0, 0};
+    camera.yfov = 1.2f;
+    std::string path = dir.file("furnace.gltf", test::gltf_json({test::inward_sphere(1.0f, 12, 24, 0)},
+                                                                 {{glm::vec3(0.5f), glm::vec3(1.0f)}}, &camera));
+    std::vector<std::string> warnings;
+    scene = load_gltf_scene(path, {}, warnings);
+    tracer = std::make_unique<RayTracer>(scene);
+    lights = std::make_unique<Lights>(scene);
+  }
+
+  Film render(int depth, const AdaptiveSettings& s, const std::string& sequence = "pmj02") {
+    Film film(16, 16);
+    SceneView view{scene, *tracer, *lights};
+    while (adaptive_pass(view, make_sequence(sequence, 4), {depth, 0, LightStrategy::mis}, film, s,
+                         PixelSampling::box).samples > 0) {}
+    return film;
+  }
+};
+
+TEST_F(AdaptiveRender, AFlatImageConvergesAtTheMinimum) {
+  Film film = render(1, {0.01, 8, 1024, 1});
+  for (const PixelSums& p : film.pixels) EXPECT_EQ(p.next, 8u);
+}
+
+// Every pixel ends converged (error below the threshold) or at the maximum.
+TEST_F(AdaptiveRender, EndsWithEveryPixelConvergedOrAtTheMaximum) {
+  const AdaptiveSettings s{0.02, 16, 256, 1};
+  Film film = render(4, s);
+  std::vector<float> errors = adaptive_errors(film, s.pool_radius);
+  bool some_stopped_early = false;
+  for (size_t i = 0; i < film.pixels.size(); ++i) {
+    EXPECT_TRUE(errors[i] < s.threshold || film.pixels[i].next == s.max_spp) << i;
+    EXPECT_EQ(film.pixels[i].next % 4, 0u);
+    some_stopped_early |= film.pixels[i].next < s.max_spp;
+  }
+  EXPECT_TRUE(some_stopped_early);
+}
+
+TEST_F(AdaptiveRender, BitIdenticalAcrossThreadCounts) {
+  const AdaptiveSettings s{0.02, 16, 256, 1};
+  Film films[2] = {Film(1, 1), Film(1, 1)};
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    films[threads - 1] = render(4, s);
+  }
+  for (size_t i = 0; i < films[0].pixels.size(); ++i) {
+    const PixelSums &a = films[0].pixels[i], &b = films[1].pixels[i];
+    ASSERT_EQ(a.next, b.next) << i;
+    ASSERT_EQ(a.sum[0], b.sum[0]) << i;
+    ASSERT_EQ(a.sum[1], b.sum[1]) << i;
+  }
+}
+
+}  // namespace
+}  // namespace pmj
