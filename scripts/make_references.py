@@ -3,7 +3,7 @@
 
 Each scene is rendered once at a high sample count with pmj02 (seed 1000, far from the seeds
 1..K that compare and the tests use, so that no test image shares a pattern with its
-reference) and reduced by `pmjtrace reference` to a small half-float EXR: R, G, B, the
+reference) and reduced by `pmjtrace reference` to a small EXR: R, G, B in half floats, the
 variance of each value (estimated from the two sample classes) and the variance of one
 sample (from the samples' spread, which `pmjtrace check` scales to the spp of the image it
 tests). The render settings, spp,
@@ -51,6 +51,7 @@ def parse_args(argv):
     parser.add_argument("--spp", type=int_at_least(4), default=8192, help="samples per pixel (default: 8192)")
     parser.add_argument("--threads", type=int_at_least(0), default=0, help="render threads (default: all cores)")
     parser.add_argument("--output-dir", type=Path, default=ROOT / "tests" / "references")
+    parser.add_argument("--keep-renders", type=Path, help="keep the full renders in this directory")
     parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE)
     args = parser.parse_args(argv)
     names = args.only.split(",") if args.only else list(SCENES)
@@ -84,9 +85,12 @@ def readme(records):
              "Written by `scripts/make_references.py`; `references.json` holds the same records and is what",
              "the tests read. Each image is the mean of one render with the stated sequence, seed and spp,",
              "in half floats, with `variance.R/G/B`, the variance of each value estimated from the two",
-             "sample classes, and `sample_variance.R/G/B`, the variance of one sample. The predicted RMSE",
-             "is the square root of the mean of `variance`: the reference's",
-             "own error, which adds in quadrature to the error of any image measured against it.", "",
+             "sample classes, and `sample_variance.R/G/B`, the variance of one sample, both in 32-bit floats",
+             "(half floats flush the small variances of dim, smooth pixels to zero). The predicted RMSE is",
+             "the square root of the mean of `variance`: the reference's own error, which adds in",
+             "quadrature to the error of any image measured against it. For pmj02 the classes overstate",
+             "the error by a factor of 1.6 to 2 (see Adaptive sampling in the top README), so the",
+             "reference's actual error is about half the figure given.", "",
              "| name | scene | resolution | flags | sequence | seed | spp | seconds | predicted RMSE |",
              "|---|---|---|---|---|---|---|---|---|"]
     for name, r in records.items():
@@ -100,7 +104,9 @@ def main(argv):
     args.output_dir.mkdir(parents=True, exist_ok=True)
     record_file = args.output_dir / "references.json"
     records = json.loads(record_file.read_text()) if record_file.exists() else {}
-    with tempfile.TemporaryDirectory() as work:
+    with tempfile.TemporaryDirectory() as temporary:
+        work = args.keep_renders or Path(temporary)
+        work.mkdir(parents=True, exist_ok=True)
         for name in args.names:
             print(f"{name}: {args.spp} spp ...", flush=True)
             records[name] = make_reference(args, name, work)

@@ -54,7 +54,7 @@ def finite(text, smallest_ok):
 # Per numeric column: the parser, and what it wants, for the error message. The RMSE and
 # the time go on log axes, so they must be positive; a standard deviation may be 0.
 FIELDS = {
-    "spp": (positive_int, "a positive integer"),
+    "spp": (lambda t: finite(t, lambda v: v > 0), "a positive number"),  # adaptive rows: a mean
     "seeds": (positive_int, "a positive integer"),
     "rmse_mean": (lambda t: finite(t, lambda v: v > 0), "a positive number"),
     "rmse_std": (lambda t: finite(t, lambda v: v >= 0), "a non-negative number"),
@@ -135,7 +135,8 @@ def group_by_scene(paths):
                               f"be drawn to compare_{stem}.png")
             seeds, runs = scenes.setdefault(stem, (set(), {}))
             seeds.add(row["seeds"])
-            runs.setdefault(row["sequence"], []).append(row)
+            # The adaptive rows of a sequence, one per threshold, make one curve.
+            runs.setdefault(row["sequence"].split("=")[0], []).append(row)
     for _, runs in scenes.values():
         for rows in runs.values():
             rows.sort(key=lambda row: row["spp"])
@@ -151,7 +152,8 @@ def fit_slope(spp, rmse):
     own noise as much as the render's and the curve flattens. Fewer than two powers of two
     still make a plot worth seeing, so that gives NaN (shown as n/a) rather than an error.
     """
-    keep = (spp & (spp - 1)) == 0
+    whole = spp.astype(np.int64)
+    keep = (whole == spp) & ((whole & (whole - 1)) == 0)
     if keep.sum() >= 4:
         keep &= spp < spp[keep].max()
     if keep.sum() < 2:
@@ -225,11 +227,11 @@ def main():
             table = plot_scene(stem, seeds, runs, out_path)
             # The header waits for the first PNG, so a run that cannot write prints no table.
             if i == 0:
-                print(f"{'scene':<{width}} {'sequence':<12} {'slope':>7} {'max_spp':>8} "
+                print(f"{'scene':<{width}} {'sequence':<22} {'slope':>7} {'max_spp':>8} "
                       f"{'rmse_at_max_spp':>16} {'seconds_at_max_spp':>19}")
             for sequence, slope, spp, rmse, seconds in table:
                 slope_text = "n/a" if np.isnan(slope) else f"{slope:.3f}"
-                print(f"{stem:<{width}} {sequence:<12} {slope_text:>7} {spp:>8} "
+                print(f"{stem:<{width}} {sequence:<22} {slope_text:>7} {spp:>8.6g} "
                       f"{rmse:>16.4e} {seconds:>19.3f}")
             sys.stdout.flush()
             print(f"wrote {out_path}", file=sys.stderr)

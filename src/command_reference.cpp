@@ -100,7 +100,7 @@ void add_reference_commands(CLI::App& app) {
   auto r = std::make_shared<ReferenceOptions>();
   auto* ref = app.add_subcommand("reference", "Write a render's pixel means and their variances as a small reference EXR");
   ref->add_option("render", r->render, "EXR written by pmjtrace render")->required()->check(CLI::ExistingFile);
-  ref->add_option("-o,--output", r->output, "Reference EXR (half floats: R, G, B, variance.R/G/B)")->required();
+  ref->add_option("-o,--output", r->output, "Reference EXR: half-float R, G, B; float variance.R/G/B, sample_variance.R/G/B; spp")->required();
   ref->callback([r] { make_reference(*r); });
 
   auto o = std::make_shared<CheckOptions>();

@@ -48,6 +48,7 @@ struct RenderOptions {
   uint32_t max_spp = 0;  // 0: --spp
   int adaptive_pool = 1;
   std::string png_spp;
+  bool even_odd_classes = false;
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false;
 };
@@ -206,7 +207,8 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
       const uint32_t done = most_samples();
       if (done >= o.spp) break;
       uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done);
-      stats = render_pass(view, sequence, settings, film, std::min(count, o.spp - done), pixel_sampling(o));
+      stats = render_pass(view, sequence, settings, film, std::min(count, o.spp - done), pixel_sampling(o),
+                          o.even_odd_classes ? ClassSplit::even_odd : ClassSplit::sequence);
     }
     samples += stats.samples;
     non_finite += stats.non_finite;
@@ -311,6 +313,9 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(0, 8))
       ->capture_default_str();
   cmd->add_option("--png-spp", o->png_spp, "Also write a heat map of the sample counts as PNG");
+  cmd->add_flag("--even-odd-classes", o->even_odd_classes,
+                "Split the A and B layers by index parity instead of the sequence's class rule (to compare the "
+                "two as error estimates; not with --adaptive)");
   cmd->add_option("--resume", o->resume,
                   "Continue the render stored in this EXR (its sequence, seed and size; written back "
                   "to it unless -o is given)");
@@ -321,6 +326,8 @@ void add_render_command(CLI::App& app) {
     options.gave_resolution = cmd->count("--res") > 0;
     options.gave_output = cmd->count("--output") > 0;
     const bool adaptive_options = cmd->count("--min-spp") || cmd->count("--max-spp") || cmd->count("--adaptive-pool");
+    if (options.even_odd_classes && options.adaptive > 0)
+      throw std::runtime_error("--even-odd-classes cannot be combined with --adaptive");
     if (adaptive_options && options.adaptive == 0)
       throw std::runtime_error("--min-spp, --max-spp and --adaptive-pool need --adaptive");
     if (options.adaptive > 0 && options.min_spp > (options.max_spp ? options.max_spp : options.spp))

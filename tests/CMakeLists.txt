@@ -51,3 +51,12 @@ foreach(scene teapots-checker teapots-arealight)
   add_test(NAME findings.${scene}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene})
 endforeach()
+
+# Adaptive sampling: how well the classes estimate the error, and what adaptivity gains.
+add_test(NAME adaptive.calibration
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} cornell-box
+          calibration)
+foreach(scene cornell-box teapots-arealight)
+  add_test(NAME adaptive.benefit.${scene}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene} benefit)
+endforeach()

@@ -182,7 +182,7 @@ Film read_exr_state(const std::string& path, ImageMetadata& metadata) {
 
 namespace {
 
-// The reference's half-float layers after R, G, B.
+// The reference's layers after R, G, B.
 const char* const reference_layers[2] = {"variance", "sample_variance"};
 
 std::string reference_channel(int k) {  // k in 0..8
@@ -193,21 +193,25 @@ std::string reference_channel(int k) {  // k in 0..8
 
 void write_reference_exr(const std::string& path, const PixelEstimates& image, const ImageMetadata& metadata) {
   const size_t n = image.mean.size();
-  std::vector<std::vector<Imath::half>> planes(9, std::vector<Imath::half>(n));
+  std::vector<std::vector<Imath::half>> values(3, std::vector<Imath::half>(n));
+  std::vector<std::vector<float>> variances(6, std::vector<float>(n));
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
-      planes[c][i] = Imath::half(float(image.mean[i][c]));
-      planes[3 + c][i] = Imath::half(float(image.variance[i][c]));
-      planes[6 + c][i] = Imath::half(float(image.sample_variance[i][c]));
+      values[c][i] = Imath::half(float(image.mean[i][c]));
+      variances[c][i] = float(image.variance[i][c]);
+      variances[3 + c][i] = float(image.sample_variance[i][c]);
     }
   std::vector<uint32_t> samples(image.samples.begin(), image.samples.end());
   Imf::Header header(image.width, image.height);
   Imf::FrameBuffer frame;
   for (int k = 0; k < 9; ++k) {
     const std::string name = reference_channel(k);
-    header.channels().insert(name, Imf::Channel(Imf::HALF));
-    frame.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(planes[k].data()), sizeof(Imath::half),
-                                  sizeof(Imath::half) * size_t(image.width)));
+    // Variances stay 32-bit: a half float flushes those of dim, smooth pixels to zero.
+    const Imf::PixelType type = k < 3 ? Imf::HALF : Imf::FLOAT;
+    char* base = k < 3 ? reinterpret_cast<char*>(values[k].data()) : reinterpret_cast<char*>(variances[k - 3].data());
+    const size_t size = k < 3 ? sizeof(Imath::half) : sizeof(float);
+    header.channels().insert(name, Imf::Channel(type));
+    frame.insert(name, Imf::Slice(type, base, size, size * size_t(image.width)));
   }
   header.channels().insert("spp", Imf::Channel(Imf::UINT));
   frame.insert("spp", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(samples.data()), sizeof(uint32_t),

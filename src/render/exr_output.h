@@ -33,8 +33,8 @@ void write_exr(const std::string& path, const Film& film, const ImageMetadata& m
 // naming the file and what is missing.
 Film read_exr_state(const std::string& path, ImageMetadata& metadata);
 
-// A reference image, kept small: R, G, B, variance.R/G/B (of each value) and
-// sample_variance.R/G/B (of one sample; see pixel_estimates.h), in half floats, and spp.
+// A reference image, kept small: R, G, B in half floats; variance.R/G/B (of each value) and
+// sample_variance.R/G/B (of one sample; see pixel_estimates.h) in 32-bit floats; and spp.
 void write_reference_exr(const std::string& path, const PixelEstimates& image, const ImageMetadata& metadata);
 
 // The estimates of a render's EXR (from its exact state) or of a reference EXR. A half

@@ -27,7 +27,7 @@ constexpr int max_logged_non_finite = 8;
 // `count_of(i)`: the samples pixel i (row-major) gets.
 template <class CountOf>
 PassStats render_pixels(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
-                        PixelSampling pixel_sampling, CountOf count_of) {
+                        PixelSampling pixel_sampling, ClassSplit classes, CountOf count_of) {
   PassStats stats;
   uint64_t drawn = 0;
   const bool moving = view.scene.moving();
@@ -56,7 +56,7 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
                     samples.start(i);
                     glm::vec3 l = sample_radiance(view, settings, samples, film.width, film.height, x, y, moving,
                                                   pixel_sampling);
-                    int c = samples.sample_class();
+                    int c = classes == ClassSplit::even_odd ? int(i & 1) : samples.sample_class();
                     if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z)) {
                       ++non_finite;
                       if (bad.size() < max_logged_non_finite) bad.push_back({x, y, i});
@@ -85,14 +85,15 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
 }  // namespace
 
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
-                      uint32_t count, PixelSampling pixel_sampling) {
-  return render_pixels(view, sequence, settings, film, pixel_sampling, [count](size_t) { return count; });
+                      uint32_t count, PixelSampling pixel_sampling, ClassSplit classes) {
+  return render_pixels(view, sequence, settings, film, pixel_sampling, classes, [count](size_t) { return count; });
 }
 
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
                       std::span<const uint32_t> counts, PixelSampling pixel_sampling) {
   if (counts.size() != film.pixels.size()) throw std::invalid_argument("render_pass: a count per pixel is needed");
-  return render_pixels(view, sequence, settings, film, pixel_sampling, [counts](size_t i) { return counts[i]; });
+  return render_pixels(view, sequence, settings, film, pixel_sampling, ClassSplit::sequence,
+                       [counts](size_t i) { return counts[i]; });
 }
 
 glm::vec3 render_sample(const SceneView& view, const Sequence& sequence, const PathSettings& settings,

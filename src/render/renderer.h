@@ -26,10 +26,15 @@ struct PassStats {
   std::vector<NonFiniteSample> first_non_finite;  // the first few, in pixel order
 };
 
+// Which class a sample joins: its pixel pattern's (the sequence's rule), or, to measure
+// what that rule is worth, the parity of its index.
+enum class ClassSplit { sequence, even_odd };
+
 // Adds `count` samples to every pixel of `film`, each continuing its own index: pixel p
 // gets samples [p.next, p.next + count).
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
-                      Film& film, uint32_t count, PixelSampling pixel_sampling = PixelSampling::box);
+                      Film& film, uint32_t count, PixelSampling pixel_sampling = PixelSampling::box,
+                      ClassSplit classes = ClassSplit::sequence);
 
 // The same with a count per pixel (row-major; 0 leaves a pixel alone): adaptive sampling.
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
