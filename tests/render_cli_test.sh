@@ -95,6 +95,24 @@ sed 's/"emissiveFactor": \[1.0, 1.0, 1.0\]/"emissiveFactor": [1.5, 1.5, 1.5]/' "
 [ $? -eq 1 ] && grep -q "^FAIL" "$work/out" || fail "an image 1.5x too bright passed: $(cat "$work/out")"
 [ -s "$work/failed/bright.error.exr" ] || fail "check wrote no error image"
 
+# Adaptive: the error layer, per-pixel counts, the count heat map, thread-independence, and a
+# resume that needs --adaptive.
+render --spp 256 --adaptive 0.05 --threads 1 --png-spp "$work/spp.png" -o "$work/a1.exr" || fail "adaptive render: $(cat "$work/log")"
+render --spp 256 --adaptive 0.05 --threads 2 -o "$work/a2.exr" || fail "adaptive render, 2 threads"
+same_pixels "$work/a1.exr" "$work/a2.exr" || fail "adaptive renders with 1 and 2 threads differ"
+oiiotool --info -v "$work/a1.exr" | grep -q "channel list:.*error" || fail "adaptive EXR has no error layer"
+[ -s "$work/spp.png" ] || fail "no sample-count heat map"
+# OpenImageIO reads a 32-bit integer channel normalised to [0, 1].
+spp_stat() { oiiotool "$work/a1.exr" --ch spp --mulc 4294967295 --printstats | sed -n "s/.*Stats $1: \([0-9]*\).*/\1/p"; }
+low=$(spp_stat Min)
+high=$(spp_stat Max)
+[ "$low" -ge 16 ] && [ "$high" -le 256 ] && [ "$low" -lt "$high" ] || fail "adaptive counts span $low..$high, expected 16 <= min < max <= 256"
+"$pmjtrace" render "$scene" --resume "$work/a1.exr" --spp 512 -o "$work/a3.exr" > /dev/null 2> "$work/err" \
+  && fail "a uniform resume of an adaptive render succeeded"
+grep -q "resume it with --adaptive" "$work/err" || fail "resume without --adaptive: $(cat "$work/err")"
+"$pmjtrace" render "$scene" --resume "$work/a1.exr" --adaptive 0.02 --spp 512 -o "$work/a3.exr" 2> "$work/log" \
+  || fail "adaptive resume: $(cat "$work/log")"
+
 # Bad input: a message naming the problem, a non-zero exit, no EXR.
 expect_error() {  # expect_error PATTERN ARGS...
   local pattern=$1; shift
@@ -124,5 +142,10 @@ expect_error "unknown sequence" "$scene" --sequence nope
 expect_error "--debug-sample" "$scene" --debug-sample 1,2
 expect_error "cannot resume" "$scene" --resume "$work/missing.exr"
 expect_error "differs from the 1 stored" "$scene" --resume "$work/resumed.exr" --seed 2
+expect_error "multiple of 4" "$scene" --adaptive 0.1 --min-spp 6
+expect_error "need --adaptive" "$scene" --min-spp 8
+expect_error "exceeds the most samples" "$scene" --adaptive 0.1 --min-spp 64 --spp 32
+expect_error "--adaptive" "$scene" --adaptive -1
+expect_error "cannot be combined" "$scene" --adaptive 0.1 --even-odd-classes
 
 exit $((failures > 0))
