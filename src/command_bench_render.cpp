@@ -364,7 +364,7 @@ SamplingFigures measure_sampling(const SceneView& view, const std::string& name,
               for (uint32_t i = 0; i < s.spp; ++i, ++next) {
                 pixel.start(i);
                 for (; *next != end_of_sample; ++next) bits ^= std::bit_cast<uint32_t>(pixel.get(*next).x);
-                bits += uint32_t(pixel.sample_class());  // the film's class split draws too
+                bits += uint32_t(pixel.sample_class(dimensions::pixel));  // the film's class split draws too
               }
             }
           sink = bits;

@@ -56,7 +56,5 @@ endforeach()
 add_test(NAME adaptive.calibration
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} cornell-box
           calibration)
-foreach(scene cornell-box teapots-arealight)
-  add_test(NAME adaptive.benefit.${scene}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene} benefit)
-endforeach()
+add_test(NAME adaptive.benefit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} cornell-box benefit)

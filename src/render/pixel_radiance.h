@@ -33,8 +33,9 @@ class PixelSamples {
     if (dimension >= cached) return sequence_.pattern(domain_, dimension).sample(index_);
     return pattern(dimension).sample(index_);
   }
-  // The class of the sample by its pixel pattern: the split adaptive sampling relies on.
-  int sample_class() { return pattern(dimensions::pixel).sample_class(index_); }
+  // The class of the sample by the pattern of `dimension`: the split adaptive sampling
+  // relies on.
+  int sample_class(uint32_t dimension) { return pattern(dimension).sample_class(index_); }
 
  private:
   static constexpr uint32_t cached = 64;  // the bits of made_

@@ -30,6 +30,10 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
                         PixelSampling pixel_sampling, ClassSplit classes, CountOf count_of) {
   PassStats stats;
   uint64_t drawn = 0;
+  // The classes split the pattern that varies most: the pixel's, or with the pixel fixed the
+  // first light sample's (each pattern shuffles its own index, so one pattern's classes are
+  // not stratified in another's).
+  const uint32_t class_dimension = pixel_sampling == PixelSampling::box ? dimensions::pixel : dimensions::light(0);
   const bool moving = view.scene.moving();
   std::mutex stats_mutex;
   std::vector<NonFiniteSample> bad_all;
@@ -56,7 +60,7 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
                     samples.start(i);
                     glm::vec3 l = sample_radiance(view, settings, samples, film.width, film.height, x, y, moving,
                                                   pixel_sampling);
-                    int c = classes == ClassSplit::even_odd ? int(i & 1) : samples.sample_class();
+                    int c = classes == ClassSplit::even_odd ? int(i & 1) : samples.sample_class(class_dimension);
                     if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z)) {
                       ++non_finite;
                       if (bad.size() < max_logged_non_finite) bad.push_back({x, y, i});
