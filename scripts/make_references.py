@@ -36,7 +36,10 @@ SCENES = {
     "cornell-box": ("scenes/cornell-box.gltf", "128x128", [], "regression"),
     "teapots-checker": ("scenes/teapots-checker.gltf", "160x120", [], "regression"),
     "teapots-textured": ("scenes/teapots-textured.gltf", "160x120", [], "regression"),
-    "teapots-arealight": ("scenes/teapots-arealight.gltf", "160x120", ["--fixed-pixel"], "regression"),
+    # Direct light only, with the pixel fixed: only the light's dimensions (and the BSDF
+    # sample MIS weighs against them) vary, as in the seed's area-light experiment.
+    "teapots-arealight": ("scenes/teapots-arealight.gltf", "160x120", ["--fixed-pixel", "--max-depth", "2"],
+                          "regression"),
     "dof": ("scenes/dof.gltf", "160x120", [], "regression"),
     "motion-blur": ("scenes/motion-blur.gltf", "160x120", [], "regression"),
     "anchor-cornell": ("scenes/anchors/cornell.gltf", "256x256", ANCHOR_FLAGS, "anchor"),

@@ -185,6 +185,22 @@ TEST_P(DirectLighting, MatchesLambertPolygonIrradiance) {
   }
 }
 
+// A square light is two triangles; a point on it must keep the stratification of its 2D
+// sample, the triangle being picked by that sample's x rather than by a separate number.
+// Under the light's centre the irradiance is smooth, so with light sampling alone pmj02's
+// error over 32 trials of 1024 samples falls far below random's (measured: about 1/100);
+// picking the triangle from another dimension splits the pattern into two random halves
+// and leaves it near random's.
+TEST(LightSampling, KeepsTheStratificationOfItsSample) {
+  const FloorUnderLight scene;
+  glm::vec3 origin(0.0f, 0.5f, 0.0f), direction(0, -1, 0);
+  const PathSettings settings{2, 0, LightStrategy::light_only};
+  auto se = [&](const char* name) {
+    return estimate_radiance(scene.view(), make_sequence(name, 3), origin, direction, settings, 32, 1024).standard_error;
+  };
+  EXPECT_LT(se("pmj02"), 0.1 * se("random"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Registry, DirectLighting, testing::ValuesIn(test::all_sequence_names()),
                          [](const auto& info) {
                            std::string name = info.param;

@@ -13,7 +13,7 @@ constexpr uint32_t time = 2;   // x: time in the shutter interval; y: unused
 // Bounce b (0 at the first surface hit) draws three pairs.
 constexpr uint32_t light(uint32_t bounce) { return 3 + 3 * bounce; }    // point on the light
 constexpr uint32_t bsdf(uint32_t bounce) { return 4 + 3 * bounce; }     // BSDF direction
-constexpr uint32_t choices(uint32_t bounce) { return 5 + 3 * bounce; }  // x: light, y: roulette
+constexpr uint32_t choices(uint32_t bounce) { return 5 + 3 * bounce; }  // x: emissive mesh, y: roulette
 constexpr uint32_t count(uint32_t bounces) { return 3 + 3 * bounces; }
 
 }  // namespace pmj::dimensions

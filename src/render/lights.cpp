@@ -6,9 +6,18 @@
 
 namespace pmj {
 
+namespace {
+
+// The index of the first entry of the ascending `cdf` above `u`, clamped to the last.
+size_t find_interval(const double* begin, const double* end, double u) {
+  return std::min(size_t(std::upper_bound(begin, end, u) - begin), size_t(end - begin) - 1);
+}
+
+}  // namespace
+
 Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size()) {
   double total = 0;
-  std::vector<double> power;
+  std::vector<double> power, mesh_power;
   for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     const Material& material = scene.materials[mesh.material];
@@ -19,6 +28,8 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
     glm::vec3 emission = material.emission;
     if (material.emission_texture.texture >= 0) emission *= scene.textures[material.emission_texture.texture].average();
     double luminance = 0.2126 * emission.x + 0.7152 * emission.y + 0.0722 * emission.z;
+    const size_t first = triangles_.size();
+    double mesh_total = 0;
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       glm::uvec3 tri = mesh.triangles[t];
       float area = 0.5f * glm::length(glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
@@ -27,16 +38,20 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
       index_of_[m][t] = int(triangles_.size());
       triangles_.push_back({m, t, area});
       power.push_back(luminance * area);
-      total += power.back();
+      mesh_total += power.back();
     }
+    if (triangles_.size() == first) continue;
+    double running = 0;
+    for (size_t k = first; k < triangles_.size(); ++k) triangle_cdf_.push_back((running += power[k]) / mesh_total);
+    triangle_cdf_.back() = 1.0;
+    meshes_.push_back({first, triangles_.size()});
+    mesh_power.push_back(mesh_total);
+    total += mesh_total;
   }
   double running = 0;
-  for (double p : power) {
-    running += p;
-    cdf_.push_back(running / total);
-    probability_.push_back(float(p / total));
-  }
-  if (!cdf_.empty()) cdf_.back() = 1.0;
+  for (double p : mesh_power) mesh_cdf_.push_back((running += p) / total);
+  if (!mesh_cdf_.empty()) mesh_cdf_.back() = 1.0;
+  for (double p : power) probability_.push_back(float(p / total));
 }
 
 // The choice between triangles keeps the areas at shutter open: only its probabilities
@@ -50,8 +65,12 @@ float Lights::area(const Emitter& e, float time) const {
 }
 
 LightSample Lights::sample(float choice, Point2 u, float time) const {
-  size_t k = std::min(size_t(std::upper_bound(cdf_.begin(), cdf_.end(), double(choice)) - cdf_.begin()),
-                      cdf_.size() - 1);
+  const EmissiveMesh& m = meshes_[find_interval(mesh_cdf_.data(), mesh_cdf_.data() + mesh_cdf_.size(), choice)];
+  const double* cdf = triangle_cdf_.data();
+  const size_t k = m.first + find_interval(cdf + m.first, cdf + m.end, u.x);
+  // u.x rescaled over the triangle's interval is uniform again, and kept below 1.
+  const double low = k > m.first ? cdf[k - 1] : 0.0;
+  u.x = std::min(float((u.x - low) / (cdf[k] - low)), 0x1.fffffep-1f);
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
   glm::uvec3 tri = mesh.triangles[e.triangle];

@@ -1,5 +1,8 @@
 // The scene's emitters: every triangle with an emissive material, chosen in proportion to
-// its power and sampled uniformly by area.
+// its power and sampled uniformly by area. The choice is made in two steps, so that a
+// light's point keeps the stratification of its 2D sample: a separate number picks the
+// emissive mesh, and the sample's own x picks the triangle within it and is then rescaled
+// to place the point (a square light of two triangles is sampled as one square).
 #pragma once
 
 #include <vector>
@@ -23,7 +26,8 @@ class Lights {
   explicit Lights(const Scene& scene);
 
   bool empty() const { return triangles_.empty(); }
-  // `choice` picks the triangle, `u` the point on it, at normalised shutter time `time`.
+  // `choice` picks the emissive mesh, `u` the triangle and the point on it, at normalised
+  // shutter time `time`.
   LightSample sample(float choice, Point2 u, float time = 0.0f) const;
   // The area density with which sample() returns a point on (mesh, triangle) at `time`.
   float pdf_area(uint32_t mesh, uint32_t triangle, float time = 0.0f) const;
@@ -34,10 +38,15 @@ class Lights {
     float area;  // at shutter open; a moving emitter's changes with time
   };
   float area(const Emitter& e, float time) const;
+  struct EmissiveMesh {
+    size_t first, end;  // its triangles: triangles_[first, end)
+  };
   const Scene& scene_;
   std::vector<Emitter> triangles_;
-  std::vector<double> cdf_;            // cumulative power, normalised to end at 1
-  std::vector<float> probability_;     // of each emitter
+  std::vector<double> triangle_cdf_;   // cumulative power within each mesh, ending at 1 in each
+  std::vector<EmissiveMesh> meshes_;
+  std::vector<double> mesh_cdf_;       // cumulative power over the meshes, ending at 1
+  std::vector<float> probability_;     // of each emitter: of its mesh times its share there
   std::vector<std::vector<int>> index_of_;  // [mesh][triangle] -> emitter, or -1
 };
 
