@@ -25,21 +25,12 @@ import subprocess
 import sys
 from pathlib import Path
 
-from script_support import DEFAULT_PMJTRACE, Failure, int_at_least, run_pmjtrace
+from script_support import DEFAULT_PMJTRACE, Failure, compare_flags, int_at_least, run_pmjtrace
 
 ROOT = Path(__file__).resolve().parent.parent
 REFERENCES = ROOT / "tests" / "references"
 SEQUENCES = "random,halton-owen,sobol-owen,pmj,pmj02"
 SPP = "1,2,4,8,16,32,64,128,256"
-
-
-def compare_flags(flags):
-    """The render flags of a reference that compare takes too."""
-    out = [f for f in flags if f == "--fixed-pixel"]
-    for option in ("--max-depth", "--roulette-depth"):
-        if option in flags:
-            out += [option, flags[flags.index(option) + 1]]
-    return out
 
 
 def read_rows(path):

@@ -36,6 +36,15 @@ def run_pmjtrace(binary, args):
     return result.stdout
 
 
+def compare_flags(render_flags):
+    """Of a reference's render flags (references.json), those `pmjtrace compare` takes too."""
+    out = [f for f in render_flags if f == "--fixed-pixel"]
+    for option in ("--max-depth", "--roulette-depth"):
+        if option in render_flags:
+            out += [option, render_flags[render_flags.index(option) + 1]]
+    return out
+
+
 def write_atomically(path, data):
     """Replaces path with the bytes data in one step; Failure if it cannot.
 

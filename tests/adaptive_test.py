@@ -24,6 +24,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+from script_support import compare_flags  # noqa: E402
+
 BANDS = {"random": ((0.7, 1.4), (0.6, 1.6)), "pmj02": ((1.2, 2.5), (1.0, 3.0))}
 HELD_THRESHOLDS = (0.2, 0.1)
 PRINTED_THRESHOLDS = (0.05, 0.03, 0.02)
@@ -59,7 +62,7 @@ def calibration(pmjtrace, scene, reference, record, work):
 
 def benefit(pmjtrace, scene, reference, record, work):
     table = work / "benefit.csv"
-    flags = [f for f in record["flags"] if f == "--fixed-pixel"]
+    flags = compare_flags(record["flags"])
     out = run(pmjtrace, "compare", scene, "--reference", reference, "--sequences", "pmj02",
               "--spp", "4,8,16,32,64,128,256,512,1024", "--seeds", 2, "--csv", table,
               "--adaptive", ",".join(map(str, HELD_THRESHOLDS + PRINTED_THRESHOLDS)), *flags)

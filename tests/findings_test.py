@@ -23,6 +23,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+from script_support import compare_flags  # noqa: E402
+
 SEQUENCES = ["random", "halton-owen", "sobol-owen", "pmj02"]
 SPP = [32, 48, 64, 100, 128, 256]
 
@@ -36,10 +39,7 @@ def main():
     args = parser.parse_args()
     references = args.repository / "tests" / "references"
     record = json.loads((references / "references.json").read_text())[args.name]
-    flags = [f for f in record["flags"] if f == "--fixed-pixel"]
-    for option in ("--max-depth", "--roulette-depth"):
-        if option in record["flags"]:
-            flags += [option, record["flags"][record["flags"].index(option) + 1]]
+    flags = compare_flags(record["flags"])
     with tempfile.TemporaryDirectory() as work:
         table = Path(work) / "compare.csv"
         command = [str(args.pmjtrace), "compare", str(args.repository / record["scene"]),
