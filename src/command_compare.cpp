@@ -220,13 +220,7 @@ void add_compare_command(CLI::App& app) {
                   "mean spp")
       ->delimiter(',')
       ->check(CLI::Range(1e-9, 1e9));
-  cmd->add_option("--min-spp", o->min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
-      ->check(CLI::Range(4u, 1u << 24))
-      ->check(multiple_of_four_validator())
-      ->capture_default_str();
-  cmd->add_option("--adaptive-pool", o->adaptive_pool, "Adaptive: average the error over (2r+1)^2 pixels (0: off)")
-      ->check(CLI::Range(0, 8))
-      ->capture_default_str();
+  add_adaptive_options(*cmd, o->min_spp, o->adaptive_pool);
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] { run_compare(*o); });
 }

@@ -300,18 +300,12 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--fixed-pixel", o->fixed_pixel,
                 "Sample every pixel at its centre: only the lens, time, light and BSDF dimensions vary");
   cmd->add_option("--adaptive", o->adaptive,
-                  "Adaptive sampling: pixels stop once their error estimate (from the two sample classes, "
-                  "relative to brightness as Cycles' noise threshold) falls below this")
+                  "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "
+                  "over the square root of brightness, as Cycles' noise threshold below 1) falls below this")
       ->check(CLI::Range(1e-9, 1e9));
-  cmd->add_option("--min-spp", o->min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
-      ->check(CLI::Range(4u, 1u << 24))
-      ->check(multiple_of_four_validator())
-      ->capture_default_str();
   cmd->add_option("--max-spp", o->max_spp, "Adaptive: most samples a pixel gets (default: --spp)")
       ->check(CLI::Range(4u, 1u << 24));
-  cmd->add_option("--adaptive-pool", o->adaptive_pool, "Adaptive: average the error over (2r+1)^2 pixels (0: off)")
-      ->check(CLI::Range(0, 8))
-      ->capture_default_str();
+  add_adaptive_options(*cmd, o->min_spp, o->adaptive_pool);
   cmd->add_option("--png-spp", o->png_spp, "Also write a heat map of the sample counts as PNG");
   cmd->add_flag("--even-odd-classes", o->even_odd_classes,
                 "Split the A and B layers by index parity instead of the sequence's class rule (to compare the "

@@ -36,6 +36,17 @@ CLI::Validator multiple_of_four_validator() {
                         "MULTIPLE OF 4");
 }
 
+void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius) {
+  command.add_option("--min-spp", min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
+      ->check(CLI::Range(4u, 1u << 24))
+      ->check(multiple_of_four_validator())
+      ->capture_default_str();
+  command.add_option("--adaptive-pool", pool_radius,
+                     "Adaptive: a pixel's error is the larger of its own and its mean over (2r+1)^2 pixels (0: its own)")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str();
+}
+
 CLI::Validator seed_validator() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
