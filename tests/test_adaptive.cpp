@@ -119,6 +119,33 @@ TEST_F(AdaptiveRender, EndsWithEveryPixelConvergedOrAtTheMaximum) {
   EXPECT_TRUE(some_stopped_early);
 }
 
+// No damage: with independent classes (random), a stopped pixel's true error, measured as
+// the estimate is but against the closed form, is below the threshold on average, and no more
+// than 3x it in all but a few pixels (one pixel's estimate is a one-sample draw: a pixel
+// whose true error is 3x the threshold still passes the pooled test now and then).
+TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheThreshold) {
+  const AdaptiveSettings s{0.05, 16, 4096, 1};
+  const int depth = 4;
+  const double truth = (1 - std::pow(0.5, depth)) / (1 - 0.5);  // the furnace's radiance
+  Film film = render(depth, s, "random");
+  double sum = 0;
+  int stopped = 0, far_above = 0;
+  for (const PixelSums& p : film.pixels) {
+    if (p.next >= s.max_spp) continue;
+    const glm::dvec3 m = p.mean();
+    const double error = (std::abs(m.x - truth) + std::abs(m.y - truth) + std::abs(m.z - truth)) /
+                         (1e-4 + std::sqrt(3 * truth));
+    sum += error;
+    ++stopped;
+    far_above += error > 3 * s.threshold;
+  }
+  ASSERT_GT(stopped, 200);
+  EXPECT_LT(sum / stopped, s.threshold);
+  EXPECT_LE(far_above, stopped / 100);
+  std::printf("stopped pixels: %d, mean true error / threshold %.3f, above 3x: %d\n", stopped,
+              sum / stopped / s.threshold, far_above);
+}
+
 TEST_F(AdaptiveRender, BitIdenticalAcrossThreadCounts) {
   const AdaptiveSettings s{0.02, 16, 256, 1};
   Film films[2] = {Film(1, 1), Film(1, 1)};
