@@ -157,7 +157,8 @@ void run_compare(const CompareOptions& o) {
         Film film(width, height);
         auto start = std::chrono::steady_clock::now();
         double start_cpu = cpu_seconds();
-        while (adaptive_pass(view, sequence, settings, film, adaptive, sampling).samples > 0) {}
+        std::vector<float> errors;
+        while (adaptive_pass(view, sequence, settings, film, adaptive, sampling, errors).samples > 0) {}
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         cpus.push_back(cpu_seconds() - start_cpu);
         errors.push_back(OIIO::ImageBufAlgo::compare(film_image(film), reference, 0.0f, 0.0f).rms_error);

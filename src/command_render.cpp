@@ -198,9 +198,8 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
     PassStats stats;
     double converged = -1;
     if (adaptive) {
-      stats = adaptive_pass(view, sequence, settings, film, adaptive_settings, pixel_sampling(o));
+      stats = adaptive_pass(view, sequence, settings, film, adaptive_settings, pixel_sampling(o), errors);
       if (stats.samples == 0) break;
-      errors = adaptive_errors(film, o.adaptive_pool);
       converged = double(std::count_if(errors.begin(), errors.end(), [&](float e) { return e < o.adaptive; })) /
                   double(errors.size());
     } else {

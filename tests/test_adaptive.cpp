@@ -94,8 +94,9 @@ class AdaptiveRender : public testing::Test {
   Film render(int depth, const AdaptiveSettings& s, const std::string& sequence = "pmj02") {
     Film film(16, 16);
     SceneView view{scene, *tracer, *lights};
+    std::vector<float> errors;
     while (adaptive_pass(view, make_sequence(sequence, 4), {depth, 0, LightStrategy::mis}, film, s,
-                         PixelSampling::box).samples > 0) {}
+                         PixelSampling::box, errors).samples > 0) {}
     return film;
   }
 };

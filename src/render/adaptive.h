@@ -41,7 +41,9 @@ std::vector<float> adaptive_errors(const Film& film, int pool_radius);
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s);
 
 // One adaptive pass: the counts above, rendered. No samples drawn means the render is done.
+// `errors` holds the film's errors (empty: not known yet) and is left holding them after the
+// pass, so that each pass measures the film once.
 PassStats adaptive_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
-                        const AdaptiveSettings& adaptive, PixelSampling pixel_sampling);
+                        const AdaptiveSettings& adaptive, PixelSampling pixel_sampling, std::vector<float>& errors);
 
 }  // namespace pmj
