@@ -1,5 +1,6 @@
 # Experiments shared by the command line and the tests.
 add_library(pmjtrace_analysis STATIC
+  allocation_bound.cpp
   convergence.cpp
   image_comparison.cpp
   integrands.cpp)

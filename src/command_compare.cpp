@@ -9,11 +9,13 @@
 #include <ctime>
 #include <limits>
 #include <memory>
+#include <numeric>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "adaptive.h"
+#include "allocation_bound.h"
 #include "commands.h"
 #include "error_distribution.h"
 #include "exr_output.h"
@@ -93,7 +95,18 @@ struct Row {
   double spp;            // their mean spp
   double rmse_mean, rmse_std, seconds_mean, samples_per_second, cpu_seconds_mean;
   double blurred_rmse_mean, blurred_rmse_std, low_frequency_power_mean, low_frequency_power_std;  // error_distribution.h
+  // Uniform rows over two seeds or more (else NaN): the rate alpha at which the pixels'
+  // variance falls (as n^(-2 alpha)), and the RMSE ratio of the best allocation at that rate.
+  double error_rate = std::numeric_limits<double>::quiet_NaN();
+  double best_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The rate at which the total variance falls from count a to count b: alpha in n^(-2 alpha).
+// Where noise makes it rise, the rate of independent samples, 1/2.
+double variance_rate(double variance_a, double variance_b, double a, double b) {
+  const double alpha = -0.5 * std::log(variance_b / variance_a) / std::log(b / a);
+  return std::isfinite(alpha) && alpha > 0 ? alpha : 0.5;
+}
 
 double mean(const std::vector<double>& v) {
   double sum = 0;
@@ -156,6 +169,7 @@ void run_compare(const CompareOptions& o) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());
+    std::vector<SeedSpread> spread(spp.size(), SeedSpread(size_t(width) * height));
     for (uint32_t s = 0; s < o.seeds; ++s) {
       Sequence sequence = make_sequence(name, s + 1);
       Film film(width, height);
@@ -168,6 +182,7 @@ void run_compare(const CompareOptions& o) {
         elapsed += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         elapsed_cpu += cpu_seconds() - start_cpu;
         done = spp[k];
+        spread[k].add(film);
         ErrorDistribution error = error_distribution(film_image(film), reference);
         rmse[k].push_back(error.rmse);
         blurred[k].push_back(error.blurred_rmse);
@@ -176,12 +191,25 @@ void run_compare(const CompareOptions& o) {
         cpu[k].push_back(elapsed_cpu);
       }
     }
+    std::vector<std::vector<double>> variances;
+    std::vector<double> total_variance;
+    if (o.seeds >= 2)
+      for (const SeedSpread& v : spread) {
+        variances.push_back(v.variances());
+        total_variance.push_back(std::accumulate(variances.back().begin(), variances.back().end(), 0.0));
+      }
+    const size_t first_row = rows.size();
     for (size_t k = 0; k < spp.size(); ++k) {
       double m = mean(rmse[k]), sd = standard_deviation(rmse[k], m);
       double t = mean(seconds[k]);
       double b = mean(blurred[k]), l = mean(low_power[k]);
       rows.push_back({label, double(spp[k]), m, sd, t, double(spp[k]) * width * height / t, mean(cpu[k]), b,
                       standard_deviation(blurred[k], b), l, standard_deviation(low_power[k], l)});
+      if (variances.empty()) continue;
+      Row& row = rows[first_row + k];
+      const size_t j = k > 0 ? k - 1 : std::min(k + 1, spp.size() - 1);
+      row.error_rate = j == k ? 0.5 : variance_rate(total_variance[j], total_variance[k], spp[j], spp[k]);
+      row.best_allocation_ratio = best_allocation_ratio(variances[k], row.error_rate);
     }
     // Adaptive renders up to the largest count, each from scratch: one row per threshold.
     for (double threshold : o.adaptive) {
@@ -216,24 +244,28 @@ void run_compare(const CompareOptions& o) {
   std::printf("the reference's own predicted RMSE: %.3g\n", floor);
   std::printf("blurred rmse: after a Gaussian blur of 1 pixel; low power: the error's power below 1/8 cycle per "
               "pixel over its mean (white noise = 1)\n");
-  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s\n", "sequence", "spp", "rmse", "rmse sd", "seconds",
-              "cpu s", "Msamples/s", "blurred rmse", "low power");
+  if (o.seeds >= 2)
+    std::printf("best alloc: the RMSE ratio an oracle's allocation of the same samples to pixels would reach, with "
+                "each pixel's variance falling as n^(-2 alpha), alpha measured over the seeds\n");
+  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s %6s %10s\n", "sequence", "spp", "rmse", "rmse sd",
+              "seconds", "cpu s", "Msamples/s", "blurred rmse", "low power", "alpha", "best alloc");
   for (const Row& r : rows)
-    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f\n", r.sequence.c_str(), r.spp,
-                r.rmse_mean, r.rmse_std, r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6,
-                r.blurred_rmse_mean, r.low_frequency_power_mean);
+    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f %6.2f %10.3f\n", r.sequence.c_str(),
+                r.spp, r.rmse_mean, r.rmse_std, r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6,
+                r.blurred_rmse_mean, r.low_frequency_power_mean, r.error_rate, r.best_allocation_ratio);
   if (!o.csv.empty()) {
     std::string temporary = o.csv + ".partial";
     {
       std::ofstream out(temporary);
       out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,"
-             "blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std\n";
+             "blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,"
+             "best_allocation_ratio\n";
       out.precision(9);
       for (const Row& r : rows)
         out << o.scene << ',' << r.sequence << ',' << r.spp << ',' << o.seeds << ',' << r.rmse_mean << ','
             << r.rmse_std << ',' << r.seconds_mean << ',' << r.samples_per_second << ',' << r.cpu_seconds_mean << ','
             << floor << ',' << r.blurred_rmse_mean << ',' << r.blurred_rmse_std << ',' << r.low_frequency_power_mean
-            << ',' << r.low_frequency_power_std << '\n';
+            << ',' << r.low_frequency_power_std << ',' << r.error_rate << ',' << r.best_allocation_ratio << '\n';
       if (!out) throw std::runtime_error(o.csv + ": cannot write");
     }
     std::filesystem::rename(temporary, o.csv);

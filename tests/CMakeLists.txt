@@ -1,5 +1,6 @@
 add_executable(pmjtrace_tests
   test_adaptive.cpp
+  test_allocation_bound.cpp
   test_bits.cpp
   test_blue_noise.cpp
   test_classes.cpp

@@ -1,0 +1,44 @@
+#include "allocation_bound.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pmj {
+
+double best_allocation_ratio(std::span<const double> variances, double alpha) {
+  const double exponent = 1.0 / (2.0 * alpha + 1.0);
+  double weight_sum = 0, total = 0;
+  for (double v : variances) {
+    weight_sum += std::pow(v, exponent);
+    total += v;
+  }
+  if (!(total > 0)) return 1.0;  // nothing to reallocate
+  const double mean_weight = weight_sum / double(variances.size());
+  double best = 0;
+  for (double v : variances)
+    if (v > 0) best += v * std::pow(std::pow(v, exponent) / mean_weight, -2.0 * alpha);
+  return std::sqrt(best / total);
+}
+
+void SeedSpread::add(const Film& film) {
+  if (film.pixels.size() != sum_.size()) throw std::invalid_argument("SeedSpread: the film's size differs");
+  for (size_t i = 0; i < sum_.size(); ++i) {
+    const glm::dvec3 m = film.pixels[i].mean();
+    sum_[i] += m;
+    sum_squares_[i] += m * m;
+  }
+  ++renders_;
+}
+
+std::vector<double> SeedSpread::variances() const {
+  if (renders_ < 2) throw std::logic_error("SeedSpread: a variance needs two renders");
+  const double k = renders_;
+  std::vector<double> v(sum_.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    const glm::dvec3 spread = glm::max(glm::dvec3(0.0), (sum_squares_[i] - sum_[i] * sum_[i] / k) / (k - 1));
+    v[i] = spread.x + spread.y + spread.z;
+  }
+  return v;
+}
+
+}  // namespace pmj

@@ -1,0 +1,34 @@
+// How much any adaptive sampler could gain on an image: the error of the best allocation of
+// a render's samples to its pixels, for an oracle that knows every pixel's error.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "film.h"
+
+namespace pmj {
+
+// The RMSE of the best allocation of the same total of samples, over the RMSE of giving every
+// pixel the same count. `variances[i]`: pixel i's error variance at that count; each pixel's
+// variance is taken to fall as n^(-2 alpha), as the image's own does (alpha = 1/2 for
+// independent samples). Minimising sum v_i (n_i / n)^(-2 alpha) under a fixed sum of n_i gives
+// n_i in proportion to v_i^(1 / (2 alpha + 1)); counts are continuous and uncapped, so no
+// sampler that only chooses counts does better under that model.
+double best_allocation_ratio(std::span<const double> variances, double alpha);
+
+// Each pixel's variance over independent renders (seeds) of the same image: the unbiased
+// sample variance of its value, summed over R, G and B.
+class SeedSpread {
+ public:
+  explicit SeedSpread(size_t pixels) : sum_(pixels), sum_squares_(pixels) {}
+  void add(const Film& film);
+  int renders() const { return renders_; }
+  std::vector<double> variances() const;  // needs two renders
+
+ private:
+  std::vector<glm::dvec3> sum_, sum_squares_;
+  int renders_ = 0;
+};
+
+}  // namespace pmj
