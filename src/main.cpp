@@ -39,9 +39,9 @@ CLI::Validator multiple_of_four_validator() {
 void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius, std::string& rule) {
   command.add_option("--adaptive-rule", rule,
                      "Adaptive: relative (the class difference over the square root of brightness, as Cycles' "
-                     "below 1) or least-squares (the class difference over the square root of the count: samples "
-                     "in proportion to each pixel's noise, for the least squared error; thresholds on another "
-                     "scale)")
+                     "below 1) or least-squares (the deviation of the pixel's mean over the square root of its "
+                     "count: samples in proportion to each pixel's noise, for the least squared error; thresholds "
+                     "on another scale)")
       ->check(CLI::IsMember({"relative", "least-squares"}))
       ->capture_default_str();
   command.add_option("--min-spp", min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
@@ -49,7 +49,9 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius
       ->check(multiple_of_four_validator())
       ->capture_default_str();
   command.add_option("--adaptive-pool", pool_radius,
-                     "Adaptive: a pixel's error is the larger of its own and its mean over (2r+1)^2 pixels (0: its own)")
+                     "Adaptive: the window of (2r+1)^2 pixels a pixel's error is pooled over (0: its own). Relative rule: "
+                     "the larger of its own error and the window's mean; least-squares: the window sets the "
+                     "sequence's gain over independent samples")
       ->check(CLI::Range(0, 8))
       ->capture_default_str();
 }

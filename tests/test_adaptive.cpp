@@ -31,9 +31,40 @@ TEST(AdaptiveErrors, AreTheNormalisedHalfBufferDifference) {
   Film bright = film_of(1, 1, 8, 2.0, 4.0);
   EXPECT_NEAR(adaptive_errors(bright, 0)[0], 3.0 / (1e-4 + std::sqrt(9.0)), 1e-6);
   EXPECT_TRUE(std::isinf(adaptive_errors(film_of(1, 1, 1, 0.2, 0.4), 0)[0]));  // class B empty
-  // The least-squares rule: the same difference over the square root of the count.
-  EXPECT_NEAR(adaptive_errors(film, 0, AdaptiveRule::least_squares)[0], 0.3 / std::sqrt(8.0), 1e-6);
-  EXPECT_NEAR(adaptive_errors(bright, 0, AdaptiveRule::least_squares)[0], 3.0 / std::sqrt(8.0), 1e-6);
+}
+
+// A pixel whose samples have variance `variance` per channel (through its sum of squares),
+// with n samples and class means a and b.
+PixelSums pixel_of(uint32_t n, double a, double b, double variance) {
+  PixelSums p = film_of(1, 1, n, a, b).pixels[0];
+  const double mean = p.mean().x;
+  p.sum_squares = glm::dvec3(n * (mean * mean + variance * (n - 1) / n));
+  return p;
+}
+
+// The least-squares rule's error is the standard deviation of the pixel's mean over the
+// square root of its count, the variance of the mean being the independent estimate (sample
+// variance over n) scaled by the window's gain (the classes' estimate over the independent
+// one, both summed over the window).
+TEST(AdaptiveErrors, LeastSquaresScalesThePixelsOwnNoiseByTheWindowsGain) {
+  Film one(1, 1);
+  one.pixels[0] = pixel_of(8, 0.2, 0.4, 0.05);
+  // Alone, the gain is its own: the error is the class difference, (0.1^2 * 3)^(1/2), over sqrt(8).
+  EXPECT_NEAR(adaptive_errors(one, 0, AdaptiveRule::least_squares)[0], std::sqrt(0.03) / std::sqrt(8.0), 1e-6);
+
+  // Every pixel has the same gain, and the centre 16x the others' variance: its error is 4x
+  // theirs. A pixel whose classes agree by chance keeps the error its window's gain gives it.
+  Film film(3, 3);
+  for (PixelSums& p : film.pixels) p = pixel_of(16, 0.45, 0.55, 0.01);
+  film.at(1, 1) = pixel_of(16, 0.3, 0.7, 0.16);
+  film.at(2, 2) = pixel_of(16, 0.5, 0.5, 0.01);  // no class difference
+  const std::vector<float> e = adaptive_errors(film, 1, AdaptiveRule::least_squares);
+  EXPECT_NEAR(e[4] / e[0], 4.0, 0.1);
+  EXPECT_GT(e[8], 0.5 * e[0]);
+  EXPECT_EQ(adaptive_errors(film, 0, AdaptiveRule::least_squares)[8], 0.0f);
+  // A constant pixel (no variance) is converged whatever its window.
+  film.at(0, 0) = pixel_of(16, 0.5, 0.5, 0.0);
+  EXPECT_EQ(adaptive_errors(film, 1, AdaptiveRule::least_squares)[0], 0.0f);
 }
 
 // The least-squares rule gives each pixel samples in proportion to its noise. Two halves of

@@ -4,18 +4,43 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace pmj {
 
 namespace {
 
-float pixel_error(const PixelSums& p, AdaptiveRule rule) {
-  if (p.count[0] == 0 || p.count[1] == 0) return std::numeric_limits<float>::infinity();
+bool classes_filled(const PixelSums& p) { return p.count[0] > 0 && p.count[1] > 0; }
+
+// Cycles' measure: |I - A| summed over the channels, over the square root of the brightness.
+float relative_error(const PixelSums& p) {
   const glm::dvec3 all = p.mean(), a = p.class_mean(0);
   const double difference = std::abs(all.x - a.x) + std::abs(all.y - a.y) + std::abs(all.z - a.z);
-  if (rule == AdaptiveRule::least_squares) return float(difference / std::sqrt(double(p.samples())));
-  const double brightness = std::max(0.0, all.x + all.y + all.z);
-  const double normalise = std::sqrt(brightness);
-  return float(difference / (1e-4 + normalise));
+  return float(difference / (1e-4 + std::sqrt(std::max(0.0, all.x + all.y + all.z))));
+}
+
+// Two estimates of the variance of a pixel's mean, summed over the channels: from the
+// classes, (I - A)^2, which sees the sequence's stratification but rests on one difference;
+// and from the sample variance over n, which has n - 1 degrees of freedom but is what
+// independent samples would give.
+struct MeanVariance {
+  double classes = 0, independent = 0;
+};
+
+MeanVariance mean_variance(const PixelSums& p) {
+  const double n = p.samples();
+  const glm::dvec3 mean = p.mean(), d = mean - p.class_mean(0);
+  const glm::dvec3 spread = glm::max(glm::dvec3(0.0), (p.sum_squares / n - mean * mean) * (n / (n - 1)));
+  return {glm::dot(d, d), (spread.x + spread.y + spread.z) / n};
+}
+
+// Rows [0, height) of the film, in parallel.
+template <class Row>
+void for_rows(const Film& film, Row row) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, film.height), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) row(y);
+  });
 }
 
 }  // namespace
@@ -31,24 +56,60 @@ std::string_view adaptive_rule_name(AdaptiveRule rule) {
 }
 
 std::vector<float> adaptive_errors(const Film& film, int pool_radius, AdaptiveRule rule) {
+  const int w = film.width, h = film.height, r = pool_radius;
+  constexpr float unknown = std::numeric_limits<float>::infinity();
+  std::vector<float> errors(film.pixels.size());
+  if (rule == AdaptiveRule::least_squares) {
+    // The variance of the mean is the independent estimate scaled by the ratio of the two
+    // estimates over the window: the sequence's gain over independent samples varies slowly
+    // across the screen, the pixel's own noise level need not.
+    std::vector<MeanVariance> variances(film.pixels.size());
+    for_rows(film, [&](int y) {
+      for (int x = 0; x < w; ++x)
+        if (classes_filled(film.at(x, y))) variances[size_t(y) * w + x] = mean_variance(film.at(x, y));
+    });
+    for_rows(film, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        const PixelSums& p = film.at(x, y);
+        const size_t i = size_t(y) * w + x;
+        if (!classes_filled(p)) {
+          errors[i] = unknown;
+          continue;
+        }
+        double classes = 0, independent = 0;
+        for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
+          for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
+            classes += variances[size_t(row) * w + col].classes;
+            independent += variances[size_t(row) * w + col].independent;
+          }
+        const double gain = independent > 0 ? classes / independent : 0.0;
+        errors[i] = float(std::sqrt(gain * variances[i].independent / p.samples()));
+      }
+    });
+    return errors;
+  }
   std::vector<float> own(film.pixels.size());
-  std::transform(film.pixels.begin(), film.pixels.end(), own.begin(),
-                 [rule](const PixelSums& p) { return pixel_error(p, rule); });
-  if (pool_radius == 0) return own;
-  std::vector<float> pooled(own.size());
-  for (int y = 0; y < film.height; ++y)
-    for (int x = 0; x < film.width; ++x) {
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const PixelSums& p = film.at(x, y);
+      own[size_t(y) * w + x] = classes_filled(p) ? relative_error(p) : unknown;
+    }
+  });
+  if (r == 0) return own;
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
       double sum = 0;
       int n = 0;
-      for (int v = std::max(0, y - pool_radius); v <= std::min(film.height - 1, y + pool_radius); ++v)
-        for (int u = std::max(0, x - pool_radius); u <= std::min(film.width - 1, x + pool_radius); ++u) {
-          sum += own[size_t(v) * film.width + u];
+      for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
+        for (int u = std::max(0, x - r); u <= std::min(w - 1, x + r); ++u) {
+          sum += own[size_t(v) * w + u];
           ++n;
         }
-      const size_t i = size_t(y) * film.width + x;
-      pooled[i] = std::max(own[i], float(sum / n));
+      const size_t i = size_t(y) * w + x;
+      errors[i] = std::max(own[i], float(sum / n));
     }
-  return pooled;
+  });
+  return errors;
 }
 
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s) {
