@@ -187,7 +187,8 @@ void debug_sample(const RenderOptions& o, const SceneView& view, const Sequence&
 }
 
 // Passes until o.spp (or, adaptively, until every pixel converges), writing the EXR (and
-// PNGs) after each; the film may hold samples already.
+// PNGs) after each pass, or after a later one when passes are short, and after the last;
+// the film may hold samples already.
 void render_progressively(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
                           const PathSettings& settings, Film& film, double seconds_before) {
   const bool adaptive = o.adaptive > 0;
@@ -210,6 +211,30 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
   auto start = std::chrono::steady_clock::now();
   uint64_t non_finite = 0, samples = 0;
   std::vector<float> errors;
+  bool unsaved = false;
+  double saved_at = 0, save_seconds = 0;
+  auto save = [&](double seconds) {
+    const auto save_start = std::chrono::steady_clock::now();
+    ImageMetadata meta;
+    meta.strings = {{"pmjtrace.sequence", o.sequence}, {"pmjtrace.seed", std::to_string(o.seed)},
+                    {"pmjtrace.scene", o.scene}, {"pmjtrace.pixelSampling", o.fixed_pixel ? "centre" : "box"},
+                    {"pmjtrace.pairing", o.pairing}, {"pmjtrace.screenSpace", o.screen_space}};
+    meta.numbers = {{"pmjtrace.spp", double(most_samples())},
+                    {"pmjtrace.renderTimeSeconds", seconds_before + seconds},
+                    {"pmjtrace.shutterOpen", view.scene.shutter_open},
+                    {"pmjtrace.shutterClose", view.scene.shutter_close}};
+    if (adaptive) {
+      meta.numbers.emplace_back("pmjtrace.adaptiveThreshold", o.adaptive);
+      meta.strings.emplace_back("pmjtrace.adaptiveRule", o.adaptive_rule);
+      meta.numbers.emplace_back("pmjtrace.meanSpp", double(film.samples()) / pixels);
+    }
+    write_exr(o.output, film, meta, errors);
+    if (!o.png.empty()) write_png_preview(o.png, film, o.exposure);
+    if (!o.png_spp.empty()) write_spp_heat_map(o.png_spp, film);
+    save_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - save_start).count();
+    saved_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    unsaved = false;
+  };
   for (int pass = 0; !interrupted; ++pass) {
     PassStats stats;
     double converged = -1;
@@ -232,26 +257,15 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
                    "(replay with --debug-sample %d,%d,%u)\n", b.x, b.y, b.index, b.x, b.y, b.index);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const uint32_t done = most_samples();
-    ImageMetadata meta;
-    meta.strings = {{"pmjtrace.sequence", o.sequence}, {"pmjtrace.seed", std::to_string(o.seed)},
-                    {"pmjtrace.scene", o.scene}, {"pmjtrace.pixelSampling", o.fixed_pixel ? "centre" : "box"},
-                    {"pmjtrace.pairing", o.pairing}, {"pmjtrace.screenSpace", o.screen_space}};
-    meta.numbers = {{"pmjtrace.spp", double(done)},
-                    {"pmjtrace.renderTimeSeconds", seconds_before + seconds},
-                    {"pmjtrace.shutterOpen", view.scene.shutter_open},
-                    {"pmjtrace.shutterClose", view.scene.shutter_close}};
-    if (adaptive) {
-      meta.numbers.emplace_back("pmjtrace.adaptiveThreshold", o.adaptive);
-      meta.strings.emplace_back("pmjtrace.adaptiveRule", o.adaptive_rule);
-      meta.numbers.emplace_back("pmjtrace.meanSpp", double(film.samples()) / pixels);
-    }
-    write_exr(o.output, film, meta, errors);
-    if (!o.png.empty()) write_png_preview(o.png, film, o.exposure);
-    if (!o.png_spp.empty()) write_spp_heat_map(o.png_spp, film);
+    unsaved = true;
+    // Short passes (adaptive ones) would spend most of their time compressing the EXR: save
+    // once the time since the last save is ten times what that save took, and always at the end.
+    if (seconds - saved_at >= 10 * save_seconds) save(seconds);
     double rate = double(samples) / seconds;
     report_progress(terminal, pass + 1, done, target, rate, (target - done) * pixels / rate, converged);
     if (o.time_limit > 0 && seconds >= o.time_limit) break;
   }
+  if (unsaved) save(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (terminal) std::fprintf(stderr, "\n");
   if (non_finite)
     std::fprintf(stderr, "pmjtrace: warning: %llu non-finite samples were not accumulated\n",
