@@ -68,10 +68,11 @@ def parse_args(argv):
 def make_reference(args, name, work):
     scene, resolution, flags, role = SCENES[name]
     full = Path(work) / f"{name}.exr"
-    render = ["render", str(ROOT / scene), "--res", resolution, "--spp", str(args.spp), "--sequence", SEQUENCE,
+    # The scene is named relative to the repository, as the EXR records it.
+    render = ["render", scene, "--res", resolution, "--spp", str(args.spp), "--sequence", SEQUENCE,
               "--seed", str(SEED), "--threads", str(args.threads), "-o", str(full), *flags]
     start = time.monotonic()
-    run_pmjtrace(args.pmjtrace, render)
+    run_pmjtrace(args.pmjtrace, render, cwd=ROOT)
     seconds = time.monotonic() - start
     output = args.output_dir / f"{name}.exr"
     printed = run_pmjtrace(args.pmjtrace, ["reference", str(full), "-o", str(output)])

@@ -24,10 +24,11 @@ class Failure(Exception):
     """An error to report as one line, without a traceback."""
 
 
-def run_pmjtrace(binary, args):
-    """Runs pmjtrace with args and returns its stdout; Failure if it cannot run or fails."""
+def run_pmjtrace(binary, args, cwd=None):
+    """Runs pmjtrace with args (in cwd if given) and returns its stdout; Failure if it cannot run or fails."""
+    program = str(Path(binary).resolve()) if cwd else str(binary)  # a relative path would move with cwd
     try:
-        result = subprocess.run([str(binary), *args], capture_output=True, text=True)
+        result = subprocess.run([program, *args], capture_output=True, text=True, cwd=cwd)
     except OSError as e:
         raise Failure(f"cannot run pmjtrace at {binary}: {e.strerror} "
                       "(build it with scripts/setup.sh or pass --pmjtrace)")
