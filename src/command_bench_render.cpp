@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -224,8 +225,62 @@ double occlusion_rate(const RayTracer& tracer, const std::vector<ShadowRay>& ray
   });
 }
 
+// The same rays eight at a time through Embree's packet API (rtcIntersect8 / rtcOccluded8),
+// with every lane valid but those past the end.
+template <class R>
+void fill_packet(const std::vector<R>& rays, size_t first, RTCRay8& packet, int* valid) {
+  for (int k = 0; k < 8; ++k) {
+    const bool live = first + k < rays.size();
+    valid[k] = live ? -1 : 0;
+    const R& r = rays[live ? first + k : first];
+    packet.org_x[k] = r.origin.x, packet.org_y[k] = r.origin.y, packet.org_z[k] = r.origin.z;
+    packet.dir_x[k] = r.direction.x, packet.dir_y[k] = r.direction.y, packet.dir_z[k] = r.direction.z;
+    packet.tnear[k] = 0.0f, packet.time[k] = 0.0f, packet.mask[k] = ~0u, packet.flags[k] = 0;
+    if constexpr (requires { r.t_max; })
+      packet.tfar[k] = r.t_max;
+    else
+      packet.tfar[k] = std::numeric_limits<float>::infinity();
+  }
+}
+
+double closest_hit_packet_rate(const RayTracer& tracer, const std::vector<Ray>& rays, double seconds) {
+  return best_rate(seconds, double(rays.size()), [&] {
+    uint64_t hits = 0;
+    for (size_t first = 0; first < rays.size(); first += 8) {
+      alignas(32) RTCRayHit8 packet;
+      alignas(32) int valid[8];
+      fill_packet(rays, first, packet.ray, valid);
+      for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
+      for (int k = 0; k < 8; ++k) hits += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+    }
+    sink = hits;
+  });
+}
+
+double occlusion_packet_rate(const RayTracer& tracer, const std::vector<ShadowRay>& rays, double seconds) {
+  return best_rate(seconds, double(rays.size()), [&] {
+    uint64_t blocked = 0;
+    for (size_t first = 0; first < rays.size(); first += 8) {
+      alignas(32) RTCRay8 packet;
+      alignas(32) int valid[8];
+      fill_packet(rays, first, packet, valid);
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
+      for (int k = 0; k < 8; ++k) blocked += valid[k] && packet.tfar[k] < 0.0f;
+    }
+    sink = blocked;
+  });
+}
+
 struct RayFigures {
   double primary, incoherent, shadow;  // rays per second
+  double primary_packets, incoherent_packets, shadow_packets;
   size_t hits;                         // primary hits: the origins of the other two sets
 };
 
@@ -237,12 +292,17 @@ RayFigures measure_rays(const SceneView& view, const BenchSettings& s) {
     std::vector<Ray> primary = primary_rays(view.scene.camera, s.width, s.height);
     hits = first_hits(view, primary);
     f.primary = closest_hit_rate(view.tracer, primary, s.seconds);
+    f.primary_packets = closest_hit_packet_rate(view.tracer, primary, s.seconds);
   }
   if (hits.empty()) throw std::runtime_error("bench-render: the camera sees no geometry");
   f.hits = hits.size();
   SplitMix64 rng(1);
-  f.incoherent = closest_hit_rate(view.tracer, diffuse_rays(hits, rng), s.seconds);
-  f.shadow = occlusion_rate(view.tracer, light_rays(view.lights, hits, rng), s.seconds);
+  const std::vector<Ray> diffuse = diffuse_rays(hits, rng);
+  f.incoherent = closest_hit_rate(view.tracer, diffuse, s.seconds);
+  f.incoherent_packets = closest_hit_packet_rate(view.tracer, diffuse, s.seconds);
+  const std::vector<ShadowRay> shadow = light_rays(view.lights, hits, rng);
+  f.shadow = occlusion_rate(view.tracer, shadow, s.seconds);
+  f.shadow_packets = occlusion_packet_rate(view.tracer, shadow, s.seconds);
   return f;
 }
 
@@ -388,6 +448,9 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   std::printf("  %-44s %7.2f\n", "coherent primary (pixel centres, scanlines)", 1e-6 * rays.primary);
   std::printf("  %-44s %7.2f\n", "incoherent (cosine about the normal)", 1e-6 * rays.incoherent);
   std::printf("  %-44s %7.2f\n", "shadow (to random points on the lights)", 1e-6 * rays.shadow);
+  std::printf("  %-44s %7.2f\n", "primary, 8-wide packets (rtcIntersect8)", 1e-6 * rays.primary_packets);
+  std::printf("  %-44s %7.2f\n", "incoherent, 8-wide packets", 1e-6 * rays.incoherent_packets);
+  std::printf("  %-44s %7.2f\n", "shadow, 8-wide packets (rtcOccluded8)", 1e-6 * rays.shadow_packets);
   std::printf("  (from %zu primary hits)\n", rays.hits);
 
   std::printf("\n%d-segment paths, 1 thread, ratio: over the bare tracer\n", path_segments);
@@ -407,6 +470,12 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   double closest = double(t.closest_rays) / double(t.paths), shadow = double(t.shadow_rays) / double(t.paths);
   std::printf("\nrays per path of the bare tracer: %.2f closest-hit + %.2f shadow = %.2f\n", closest, shadow,
               closest + shadow);
+  // A path that did nothing but trace its rays, at the raw rates: what no shading, sampling
+  // or wavefront scheme can pass on this Embree.
+  std::printf("ceiling, the rays alone at the raw rates: single rays %.3f Mpaths/s, 8-wide packets %.3f\n",
+              1e-6 / (1 / rays.primary + (closest - 1) / rays.incoherent + shadow / rays.shadow),
+              1e-6 / (1 / rays.primary_packets + (closest - 1) / rays.incoherent_packets +
+                      shadow / rays.shadow_packets));
   std::printf("time per path in incoherent rays (the raw rate over the path rate): bare tracer %.2f, "
               "renderer pmj02 %.2f, random %.2f\n",
               rays.incoherent / bare.rate, rays.incoherent / pmj02.single, rays.incoherent / random.single);

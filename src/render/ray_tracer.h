@@ -28,6 +28,8 @@ class RayTracer {
   bool intersect(glm::vec3 origin, glm::vec3 direction, Hit& hit,
                  float t_max = std::numeric_limits<float>::infinity(), float time = 0.0f) const;
   bool occluded(glm::vec3 origin, glm::vec3 direction, float t_max, float time = 0.0f) const;
+  // For benchmarks that measure Embree's packet API on the same scene.
+  RTCScene embree_scene() const { return scene_; }
 
  private:
   RTCDevice device_;
