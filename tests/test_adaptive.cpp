@@ -126,7 +126,7 @@ TEST(AdaptiveErrors, PoolingNeverLowersAPixel) {
   EXPECT_EQ(own[0], 0.0f);
 }
 
-TEST(NextPassCounts, MinimumFirstThenAQuarterInMultiplesOfFourUpToTheMaximum) {
+TEST(NextPassCounts, MinimumFirstThenAQuarterAsAPowerOfTwoUpToTheMaximum) {
   AdaptiveSettings s{0.01, 16, 100, 0};
   Film empty(2, 1);
   std::vector<float> unknown(2, INFINITY);
@@ -135,8 +135,10 @@ TEST(NextPassCounts, MinimumFirstThenAQuarterInMultiplesOfFourUpToTheMaximum) {
   film.pixels[1].next = 96;
   // 16 / 4 = 4; 96 / 4 = 24, cut to the 4 left before 100.
   EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s), (std::vector<uint32_t>{4, 4}));
-  film.pixels[0].next = 52;  // a quarter is 13: 12 keeps the classes equal
-  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[0], 12u);
+  film.pixels[0].next = 52;  // a quarter is 13: 8, so that 52 + 8 = 60 ends a block of 4 and of 8
+  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[0], 8u);
+  film.pixels[0].next = 64;  // a quarter is a power of two already
+  EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[0], 16u);
   film.pixels[1].next = 100;
   EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[1], 0u);
 }

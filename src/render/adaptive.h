@@ -58,7 +58,7 @@ std::vector<float> adaptive_errors(const Film& film, int pool_radius, AdaptiveRu
 
 // How many samples each pixel gets next: none once it has converged (and no neighbour is
 // unconverged) or reached max_spp; up to min_spp first; then a quarter of what it has,
-// rounded down to a multiple of 4 so that the classes stay equal, and at least 4.
+// rounded down to a power of two, and at least 4, so that the classes stay equal.
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s);
 
 // One adaptive pass: the counts above, rendered. No samples drawn means the render is done.
