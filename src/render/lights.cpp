@@ -32,11 +32,12 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
     double mesh_total = 0;
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       glm::uvec3 tri = mesh.triangles[t];
-      float area = 0.5f * glm::length(glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                                                 mesh.positions[tri.z] - mesh.positions[tri.x]));
+      const glm::vec3 p0 = mesh.positions[tri.x], edge1 = mesh.positions[tri.y] - p0,
+                      edge2 = mesh.positions[tri.z] - p0, cross = glm::cross(edge1, edge2);
+      float area = 0.5f * glm::length(cross);
       if (!(area > 0) || !(luminance > 0)) continue;
       index_of_[m][t] = int(triangles_.size());
-      triangles_.push_back({m, t, area});
+      triangles_.push_back({m, t, area, p0, edge1, edge2, glm::normalize(cross)});
       power.push_back(luminance * area);
       mesh_total += power.back();
     }
@@ -73,12 +74,13 @@ LightSample Lights::sample(float choice, Point2 u, float time) const {
   u.x = std::min(float((u.x - low) / (cdf[k] - low)), 0x1.fffffep-1f);
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
-  glm::uvec3 tri = mesh.triangles[e.triangle];
-  glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
-  glm::vec2 b = uniform_triangle(u);
+  const glm::uvec3 tri = mesh.triangles[e.triangle];
+  const glm::vec2 b = uniform_triangle(u);
   const Material& material = scene_.materials[mesh.material];
-  return {p0 + b.x * (p1 - p0) + b.y * (p2 - p0), glm::normalize(glm::cross(p1 - p0, p2 - p0)),
-          surface_colour(scene_, mesh, tri, b.x, b.y, material.emission, material.emission_texture),
+  const glm::vec3 radiance = surface_colour(scene_, mesh, tri, b.x, b.y, material.emission, material.emission_texture);
+  if (!mesh.moving()) return {e.p0 + b.x * e.edge1 + b.y * e.edge2, e.normal, radiance, probability_[k] / e.area};
+  glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
+  return {p0 + b.x * (p1 - p0) + b.y * (p2 - p0), glm::normalize(glm::cross(p1 - p0, p2 - p0)), radiance,
           probability_[k] / area(e, time)};
 }
 

@@ -36,6 +36,8 @@ class Lights {
   struct Emitter {
     uint32_t mesh, triangle;
     float area;  // at shutter open; a moving emitter's changes with time
+    // At shutter open, and for good when the mesh is static (sampling then reads no mesh).
+    glm::vec3 p0, edge1, edge2, normal;
   };
   float area(const Emitter& e, float time) const;
   struct EmissiveMesh {

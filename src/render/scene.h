@@ -43,13 +43,15 @@ struct Mesh {
   std::vector<std::vector<glm::vec3>> steps, normal_steps;  // empty when static
 
   bool moving() const { return !steps.empty(); }
-  glm::vec3 vertex(uint32_t i, float time) const { return at_time(steps, positions, i, time); }
-  glm::vec3 normal(uint32_t i, float time) const { return at_time(normal_steps, normals, i, time); }
+  glm::vec3 vertex(uint32_t i, float time) const {
+    return steps.empty() ? positions[i] : at_time(steps, i, time);
+  }
+  glm::vec3 normal(uint32_t i, float time) const {
+    return normal_steps.empty() ? normals[i] : at_time(normal_steps, i, time);
+  }
 
  private:
-  static glm::vec3 at_time(const std::vector<std::vector<glm::vec3>>& steps,
-                           const std::vector<glm::vec3>& fixed, uint32_t i, float time) {
-    if (steps.empty()) return fixed[i];
+  static glm::vec3 at_time(const std::vector<std::vector<glm::vec3>>& steps, uint32_t i, float time) {
     float x = time * float(steps.size() - 1);
     size_t k = std::min(size_t(x), steps.size() - 2);
     float f = x - float(k);
