@@ -169,7 +169,8 @@ void run_compare(const CompareOptions& o) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());
-    std::vector<SeedSpread> spread(spp.size(), SeedSpread(size_t(width) * height));
+    // 48 bytes per pixel and count, so only where there is a spread to measure.
+    std::vector<SeedSpread> spread(o.seeds >= 2 ? spp.size() : 0, SeedSpread(size_t(width) * height));
     for (uint32_t s = 0; s < o.seeds; ++s) {
       Sequence sequence = make_sequence(name, s + 1);
       Film film(width, height);
@@ -182,7 +183,7 @@ void run_compare(const CompareOptions& o) {
         elapsed += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         elapsed_cpu += cpu_seconds() - start_cpu;
         done = spp[k];
-        spread[k].add(film);
+        if (!spread.empty()) spread[k].add(film);
         ErrorDistribution error = error_distribution(film_image(film), reference);
         rmse[k].push_back(error.rmse);
         blurred[k].push_back(error.blurred_rmse);
@@ -191,13 +192,11 @@ void run_compare(const CompareOptions& o) {
         cpu[k].push_back(elapsed_cpu);
       }
     }
-    std::vector<std::vector<double>> variances;
     std::vector<double> total_variance;
-    if (o.seeds >= 2)
-      for (const SeedSpread& v : spread) {
-        variances.push_back(v.variances());
-        total_variance.push_back(std::accumulate(variances.back().begin(), variances.back().end(), 0.0));
-      }
+    for (const SeedSpread& v : spread) {
+      const std::vector<double> variances = v.variances();
+      total_variance.push_back(std::accumulate(variances.begin(), variances.end(), 0.0));
+    }
     const size_t first_row = rows.size();
     for (size_t k = 0; k < spp.size(); ++k) {
       double m = mean(rmse[k]), sd = standard_deviation(rmse[k], m);
@@ -205,11 +204,11 @@ void run_compare(const CompareOptions& o) {
       double b = mean(blurred[k]), l = mean(low_power[k]);
       rows.push_back({label, double(spp[k]), m, sd, t, double(spp[k]) * width * height / t, mean(cpu[k]), b,
                       standard_deviation(blurred[k], b), l, standard_deviation(low_power[k], l)});
-      if (variances.empty()) continue;
+      if (spread.empty()) continue;
       Row& row = rows[first_row + k];
       const size_t j = k > 0 ? k - 1 : std::min(k + 1, spp.size() - 1);
       row.error_rate = j == k ? 0.5 : variance_rate(total_variance[j], total_variance[k], spp[j], spp[k]);
-      row.best_allocation_ratio = best_allocation_ratio(variances[k], row.error_rate);
+      row.best_allocation_ratio = best_allocation_ratio(spread[k].variances(), row.error_rate);
     }
     // Adaptive renders up to the largest count, each from scratch: one row per threshold.
     for (double threshold : o.adaptive) {
