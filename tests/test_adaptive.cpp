@@ -186,22 +186,30 @@ class AdaptiveRender : public testing::Test {
 };
 
 TEST_F(AdaptiveRender, AFlatImageConvergesAtTheMinimum) {
-  Film film = render(1, {0.01, 8, 1024, 1});
-  for (const PixelSums& p : film.pixels) EXPECT_EQ(p.next, 8u);
+  for (AdaptiveRule rule : {AdaptiveRule::relative, AdaptiveRule::least_squares}) {
+    Film film = render(1, {0.01, 8, 1024, 1, rule});
+    for (const PixelSums& p : film.pixels) EXPECT_EQ(p.next, 8u) << adaptive_rule_name(rule);
+  }
 }
+
+// Both rules' settings for the furnace at depth 4 (radiance 1.875): thresholds at which some
+// pixels stop before 256 spp and some do not.
+const AdaptiveSettings relative_settings{0.02, 16, 256, 1, AdaptiveRule::relative};
+const AdaptiveSettings least_squares_settings{0.005, 16, 256, 1, AdaptiveRule::least_squares};
 
 // Every pixel ends converged (error below the threshold) or at the maximum.
 TEST_F(AdaptiveRender, EndsWithEveryPixelConvergedOrAtTheMaximum) {
-  const AdaptiveSettings s{0.02, 16, 256, 1};
-  Film film = render(4, s);
-  std::vector<float> errors = adaptive_errors(film, s.pool_radius);
-  bool some_stopped_early = false;
-  for (size_t i = 0; i < film.pixels.size(); ++i) {
-    EXPECT_TRUE(errors[i] < s.threshold || film.pixels[i].next == s.max_spp) << i;
-    EXPECT_EQ(film.pixels[i].next % 4, 0u);
-    some_stopped_early |= film.pixels[i].next < s.max_spp;
+  for (const AdaptiveSettings& s : {relative_settings, least_squares_settings}) {
+    Film film = render(4, s);
+    std::vector<float> errors = adaptive_errors(film, s.pool_radius, s.rule);
+    bool some_stopped_early = false;
+    for (size_t i = 0; i < film.pixels.size(); ++i) {
+      EXPECT_TRUE(errors[i] < s.threshold || film.pixels[i].next == s.max_spp) << i << adaptive_rule_name(s.rule);
+      EXPECT_EQ(film.pixels[i].next % 4, 0u);
+      some_stopped_early |= film.pixels[i].next < s.max_spp;
+    }
+    EXPECT_TRUE(some_stopped_early) << adaptive_rule_name(s.rule);
   }
-  EXPECT_TRUE(some_stopped_early);
 }
 
 // No damage: with independent classes (random), a stopped pixel's true error, measured as
@@ -231,18 +239,48 @@ TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheThreshold) {
               sum / stopped / s.threshold, far_above);
 }
 
-TEST_F(AdaptiveRender, BitIdenticalAcrossThreadCounts) {
-  const AdaptiveSettings s{0.02, 16, 256, 1};
-  Film films[2] = {Film(1, 1), Film(1, 1)};
-  for (int threads : {1, 2}) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    films[threads - 1] = render(4, s);
+// The same for the least-squares rule, whose error is the deviation of the mean over the
+// square root of the count: a pixel stops in the pass its estimate first falls below T, one
+// that adds at least a quarter, so its estimate is then within (T / 1.25, T), and its
+// estimate is unbiased for independent samples (the window's gain is then near 1). The true
+// error, |mean - truth| over the channels, is that deviation times a half-normal draw (mean
+// 0.8), so it must be below T on average; above 3x it takes a draw beyond about 3 or a
+// sample deviation low by a third, together about 0.3% of pixels: at most 1% are allowed.
+TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheLeastSquaresThreshold) {
+  const AdaptiveSettings s{0.002, 16, 4096, 1, AdaptiveRule::least_squares};
+  const int depth = 4;
+  const double truth = (1 - std::pow(0.5, depth)) / (1 - 0.5);
+  Film film = render(depth, s, "random");
+  double sum = 0;
+  int stopped = 0, far_above = 0;
+  for (const PixelSums& p : film.pixels) {
+    if (p.next >= s.max_spp) continue;
+    const glm::dvec3 d = p.mean() - glm::dvec3(truth);
+    const double error = std::sqrt(glm::dot(d, d) / p.samples());
+    sum += error;
+    ++stopped;
+    far_above += error > 3 * s.threshold;
   }
-  for (size_t i = 0; i < films[0].pixels.size(); ++i) {
-    const PixelSums &a = films[0].pixels[i], &b = films[1].pixels[i];
-    ASSERT_EQ(a.next, b.next) << i;
-    ASSERT_EQ(a.sum[0], b.sum[0]) << i;
-    ASSERT_EQ(a.sum[1], b.sum[1]) << i;
+  ASSERT_GT(stopped, 200);
+  EXPECT_LT(sum / stopped, s.threshold);
+  EXPECT_LE(far_above, stopped / 100);
+  std::printf("stopped pixels: %d, mean true error / threshold %.3f, above 3x: %d\n", stopped,
+              sum / stopped / s.threshold, far_above);
+}
+
+TEST_F(AdaptiveRender, BitIdenticalAcrossThreadCounts) {
+  for (const AdaptiveSettings& s : {relative_settings, least_squares_settings}) {
+    Film films[2] = {Film(1, 1), Film(1, 1)};
+    for (int threads : {1, 2}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+      films[threads - 1] = render(4, s);
+    }
+    for (size_t i = 0; i < films[0].pixels.size(); ++i) {
+      const PixelSums &a = films[0].pixels[i], &b = films[1].pixels[i];
+      ASSERT_EQ(a.next, b.next) << i << adaptive_rule_name(s.rule);
+      ASSERT_EQ(a.sum[0], b.sum[0]) << i;
+      ASSERT_EQ(a.sum[1], b.sum[1]) << i;
+    }
   }
 }
 
