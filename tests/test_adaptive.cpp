@@ -183,6 +183,29 @@ class AdaptiveRender : public testing::Test {
                          {}, errors).samples > 0) {}
     return film;
   }
+
+  // Renders the furnace at depth 4 with random and checks the stopped pixels' true error,
+  // `error(pixel, truth)`: below the threshold on average, above 3x it in at most 1%.
+  template <class Error>
+  void expect_stopped_pixels_within(const AdaptiveSettings& s, Error error) {
+    const int depth = 4;
+    const double truth = (1 - std::pow(0.5, depth)) / (1 - 0.5);  // the furnace's radiance
+    Film film = render(depth, s, "random");
+    double sum = 0;
+    int stopped = 0, far_above = 0;
+    for (const PixelSums& p : film.pixels) {
+      if (p.next >= s.max_spp) continue;
+      const double e = error(p, truth);
+      sum += e;
+      ++stopped;
+      far_above += e > 3 * s.threshold;
+    }
+    ASSERT_GT(stopped, 200);
+    EXPECT_LT(sum / stopped, s.threshold);
+    EXPECT_LE(far_above, stopped / 100);
+    std::printf("stopped pixels: %d, mean true error / threshold %.3f, above 3x: %d\n", stopped,
+                sum / stopped / s.threshold, far_above);
+  }
 };
 
 TEST_F(AdaptiveRender, AFlatImageConvergesAtTheMinimum) {
@@ -218,25 +241,10 @@ TEST_F(AdaptiveRender, EndsWithEveryPixelConvergedOrAtTheMaximum) {
 // whose true error is 3x the threshold still passes the pooled test now and then).
 TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheThreshold) {
   const AdaptiveSettings s{0.05, 16, 4096, 1};
-  const int depth = 4;
-  const double truth = (1 - std::pow(0.5, depth)) / (1 - 0.5);  // the furnace's radiance
-  Film film = render(depth, s, "random");
-  double sum = 0;
-  int stopped = 0, far_above = 0;
-  for (const PixelSums& p : film.pixels) {
-    if (p.next >= s.max_spp) continue;
+  expect_stopped_pixels_within(s, [](const PixelSums& p, double truth) {
     const glm::dvec3 m = p.mean();
-    const double error = (std::abs(m.x - truth) + std::abs(m.y - truth) + std::abs(m.z - truth)) /
-                         (1e-4 + std::sqrt(3 * truth));
-    sum += error;
-    ++stopped;
-    far_above += error > 3 * s.threshold;
-  }
-  ASSERT_GT(stopped, 200);
-  EXPECT_LT(sum / stopped, s.threshold);
-  EXPECT_LE(far_above, stopped / 100);
-  std::printf("stopped pixels: %d, mean true error / threshold %.3f, above 3x: %d\n", stopped,
-              sum / stopped / s.threshold, far_above);
+    return (std::abs(m.x - truth) + std::abs(m.y - truth) + std::abs(m.z - truth)) / (1e-4 + std::sqrt(3 * truth));
+  });
 }
 
 // The same for the least-squares rule, whose error is the deviation of the mean over the
@@ -248,24 +256,10 @@ TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheThreshold) {
 // sample deviation low by a third, together about 0.3% of pixels: at most 1% are allowed.
 TEST_F(AdaptiveRender, StoppedPixelsAreWithinTheLeastSquaresThreshold) {
   const AdaptiveSettings s{0.002, 16, 4096, 1, AdaptiveRule::least_squares};
-  const int depth = 4;
-  const double truth = (1 - std::pow(0.5, depth)) / (1 - 0.5);
-  Film film = render(depth, s, "random");
-  double sum = 0;
-  int stopped = 0, far_above = 0;
-  for (const PixelSums& p : film.pixels) {
-    if (p.next >= s.max_spp) continue;
+  expect_stopped_pixels_within(s, [](const PixelSums& p, double truth) {
     const glm::dvec3 d = p.mean() - glm::dvec3(truth);
-    const double error = std::sqrt(glm::dot(d, d) / p.samples());
-    sum += error;
-    ++stopped;
-    far_above += error > 3 * s.threshold;
-  }
-  ASSERT_GT(stopped, 200);
-  EXPECT_LT(sum / stopped, s.threshold);
-  EXPECT_LE(far_above, stopped / 100);
-  std::printf("stopped pixels: %d, mean true error / threshold %.3f, above 3x: %d\n", stopped,
-              sum / stopped / s.threshold, far_above);
+    return std::sqrt(glm::dot(d, d) / p.samples());
+  });
 }
 
 TEST_F(AdaptiveRender, BitIdenticalAcrossThreadCounts) {
