@@ -44,6 +44,69 @@ void for_rows(const Film& film, Row row) {
   });
 }
 
+constexpr float unknown_error = std::numeric_limits<float>::infinity();
+
+// The relative rule: the larger of a pixel's own error and its window's mean.
+std::vector<float> relative_errors(const Film& film, int r) {
+  const int w = film.width, h = film.height;
+  std::vector<float> own(film.pixels.size());
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const PixelSums& p = film.at(x, y);
+      own[size_t(y) * w + x] = classes_filled(p) ? relative_error(p) : unknown_error;
+    }
+  });
+  if (r == 0) return own;
+  std::vector<float> errors(own.size());
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      double sum = 0;
+      int n = 0;
+      for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
+        for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
+          sum += own[size_t(row) * w + col];
+          ++n;
+        }
+      const size_t i = size_t(y) * w + x;
+      errors[i] = std::max(own[i], float(sum / n));
+    }
+  });
+  return errors;
+}
+
+// The least-squares rule: the deviation of the mean over the square root of the count, the
+// variance of the mean being the independent estimate scaled by the ratio of the two
+// estimates over the window (the sequence's gain over independent samples varies slowly
+// across the screen, the pixel's own noise level need not).
+std::vector<float> least_squares_errors(const Film& film, int r) {
+  const int w = film.width, h = film.height;
+  std::vector<MeanVariance> variances(film.pixels.size());
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x)
+      if (classes_filled(film.at(x, y))) variances[size_t(y) * w + x] = mean_variance(film.at(x, y));
+  });
+  std::vector<float> errors(film.pixels.size());
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const PixelSums& p = film.at(x, y);
+      const size_t i = size_t(y) * w + x;
+      if (!classes_filled(p)) {
+        errors[i] = unknown_error;
+        continue;
+      }
+      double classes = 0, independent = 0;
+      for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
+        for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
+          classes += variances[size_t(row) * w + col].classes;
+          independent += variances[size_t(row) * w + col].independent;
+        }
+      const double gain = independent > 0 ? classes / independent : 0.0;
+      errors[i] = float(std::sqrt(gain * variances[i].independent / p.samples()));
+    }
+  });
+  return errors;
+}
+
 }  // namespace
 
 std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name) {
@@ -57,60 +120,8 @@ std::string_view adaptive_rule_name(AdaptiveRule rule) {
 }
 
 std::vector<float> adaptive_errors(const Film& film, int pool_radius, AdaptiveRule rule) {
-  const int w = film.width, h = film.height, r = pool_radius;
-  constexpr float unknown = std::numeric_limits<float>::infinity();
-  std::vector<float> errors(film.pixels.size());
-  if (rule == AdaptiveRule::least_squares) {
-    // The variance of the mean is the independent estimate scaled by the ratio of the two
-    // estimates over the window: the sequence's gain over independent samples varies slowly
-    // across the screen, the pixel's own noise level need not.
-    std::vector<MeanVariance> variances(film.pixels.size());
-    for_rows(film, [&](int y) {
-      for (int x = 0; x < w; ++x)
-        if (classes_filled(film.at(x, y))) variances[size_t(y) * w + x] = mean_variance(film.at(x, y));
-    });
-    for_rows(film, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        const PixelSums& p = film.at(x, y);
-        const size_t i = size_t(y) * w + x;
-        if (!classes_filled(p)) {
-          errors[i] = unknown;
-          continue;
-        }
-        double classes = 0, independent = 0;
-        for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
-          for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
-            classes += variances[size_t(row) * w + col].classes;
-            independent += variances[size_t(row) * w + col].independent;
-          }
-        const double gain = independent > 0 ? classes / independent : 0.0;
-        errors[i] = float(std::sqrt(gain * variances[i].independent / p.samples()));
-      }
-    });
-    return errors;
-  }
-  std::vector<float> own(film.pixels.size());
-  for_rows(film, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      const PixelSums& p = film.at(x, y);
-      own[size_t(y) * w + x] = classes_filled(p) ? relative_error(p) : unknown;
-    }
-  });
-  if (r == 0) return own;
-  for_rows(film, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      double sum = 0;
-      int n = 0;
-      for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
-        for (int u = std::max(0, x - r); u <= std::min(w - 1, x + r); ++u) {
-          sum += own[size_t(v) * w + u];
-          ++n;
-        }
-      const size_t i = size_t(y) * w + x;
-      errors[i] = std::max(own[i], float(sum / n));
-    }
-  });
-  return errors;
+  return rule == AdaptiveRule::least_squares ? least_squares_errors(film, pool_radius)
+                                             : relative_errors(film, pool_radius);
 }
 
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s) {
