@@ -243,6 +243,13 @@ void fill_packet(const std::vector<R>& rays, size_t first, RTCRay8& packet, int*
   }
 }
 
+RTCIntersectContext incoherent_context() {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  return context;
+}
+
 double closest_hit_packet_rate(const RayTracer& tracer, const std::vector<Ray>& rays, double seconds) {
   return best_rate(seconds, double(rays.size()), [&] {
     uint64_t hits = 0;
@@ -251,9 +258,7 @@ double closest_hit_packet_rate(const RayTracer& tracer, const std::vector<Ray>& 
       alignas(32) int valid[8];
       fill_packet(rays, first, packet.ray, valid);
       for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      RTCIntersectContext context = incoherent_context();
       rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
       for (int k = 0; k < 8; ++k) hits += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
     }
@@ -268,9 +273,7 @@ double occlusion_packet_rate(const RayTracer& tracer, const std::vector<ShadowRa
       alignas(32) RTCRay8 packet;
       alignas(32) int valid[8];
       fill_packet(rays, first, packet, valid);
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      RTCIntersectContext context = incoherent_context();
       rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
       for (int k = 0; k < 8; ++k) blocked += valid[k] && packet.tfar[k] < 0.0f;
     }
