@@ -145,8 +145,8 @@ Point2 uniform_point(SplitMix64& rng) {
   return {to_unit_float(high_word(bits)), to_unit_float(low_word(bits))};
 }
 
-LightSample random_light_point(const Lights& lights, SplitMix64& rng) {
-  return lights.sample(to_unit_float(rng.next_u32()), uniform_point(rng));
+LightSample random_light_point(const Lights& lights, glm::vec3 from, SplitMix64& rng) {
+  return lights.sample(to_unit_float(rng.next_u32()), uniform_point(rng), from);
 }
 
 // The shadow ray from s to a light sample, set up as the renderer sets it up (offset
@@ -204,7 +204,7 @@ std::vector<Ray> diffuse_rays(const std::vector<SurfacePoint>& hits, SplitMix64&
 std::vector<ShadowRay> light_rays(const Lights& lights, const std::vector<SurfacePoint>& hits, SplitMix64& rng) {
   std::vector<ShadowRay> rays;
   for (const SurfacePoint& s : hits)
-    if (auto r = shadow_ray(s, random_light_point(lights, rng))) rays.push_back(*r);
+    if (auto r = shadow_ray(s, random_light_point(lights, s.p, rng))) rays.push_back(*r);
   return rays;
 }
 
@@ -332,7 +332,7 @@ glm::vec3 bare_path(const SceneView& view, Ray ray, SplitMix64& rng, PathTotals&
     // Emitters met by a bounce are next-event estimation's share: count only those seen directly.
     if (segment == 1 && s.front) radiance += s.material->emission;
     glm::vec3 reflectance = s.material->albedo * inv_pi;
-    LightSample light = random_light_point(view.lights, rng);
+    LightSample light = random_light_point(view.lights, s.p, rng);
     if (auto shadow = shadow_ray(s, light)) {
       ++totals.shadow_rays;
       if (!view.tracer.occluded(shadow->origin, shadow->direction, shadow->t_max))

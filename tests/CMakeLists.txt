@@ -13,6 +13,7 @@ add_executable(pmjtrace_tests
   test_screen_space.cpp
   test_self_intersection.cpp
   test_sequences.cpp
+  test_spherical_triangle.cpp
   test_stratification.cpp
   test_textures.cpp)
 target_link_libraries(pmjtrace_tests PRIVATE pmjtrace_analysis pmjtrace_render GTest::gtest_main)
@@ -59,11 +60,13 @@ foreach(defect light camera)
             --bad ${defect} --failure-dir ${reference_failures})
 endforeach()
 
-# The seed's findings on the discontinuous scenes: pixel sampling, and the area light alone.
-foreach(scene teapots-checker teapots-arealight)
-  add_test(NAME findings.${scene}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene})
-endforeach()
+# The seed's findings on the discontinuous scenes: the area light alone, and pixel sampling
+# under two area lights and bounces (every dimension at once).
+add_test(NAME findings.teapots-arealight
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} teapots-arealight)
+add_test(NAME findings.teapots-checker
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} teapots-checker
+          --mixed-dimensions)
 
 # Screen-space modes: the first samples' error moves to high frequencies, on pixel sampling
 # and on the area light alone.

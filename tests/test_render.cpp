@@ -46,15 +46,22 @@ class Furnace : public testing::Test {
                                     {{glm::vec3(albedo), glm::vec3(emission)}}, &camera));
   }
 
-  // Mean and standard error of the pixel means of an 8x8 image.
-  static std::pair<double, double> image_mean(const Film& film) {
+  // Mean and standard error of the image mean over independent renders (seeds 1..64) of a
+  // 4x4 image. The spread is taken over renders, not pixels: pixels of one render can share
+  // a table or a scramble, so their means need not be independent.
+  static std::pair<double, double> mean_over_seeds(const SceneView& view, const std::string& name,
+                                                   const PathSettings& settings, uint32_t spp) {
+    constexpr int seeds = 64;
     double s = 0, s2 = 0;
-    for (const auto& p : film.pixels) {
-      double v = p.mean().x;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      Film film(4, 4);
+      render_pass(view, make_sequence(name, seed), settings, film, spp);
+      double v = 0;
+      for (const auto& p : film.pixels) v += p.mean().x / double(film.pixels.size());
       s += v, s2 += v * v;
     }
-    double n = double(film.pixels.size()), mean = s / n;
-    return {mean, std::sqrt(std::max(0.0, s2 / n - mean * mean) / (n - 1))};
+    const double mean = s / seeds;
+    return {mean, std::sqrt(std::max(0.0, s2 / seeds - mean * mean) / (seeds - 1))};
   }
 };
 
@@ -67,18 +74,18 @@ TEST_F(Furnace, SphereFacesInwards) {
   }
 }
 
-// Every strategy and every sequence converges to the closed form; the tolerance is four
-// standard errors of the image mean (plus float rounding), so a wrong weight or pdf fails.
+// Every strategy and every sequence converges to the closed form; the tolerance is 4.5
+// standard errors of the mean over 64 renders (plus float rounding): with 63 degrees of
+// freedom a correct renderer fails one of the 24 noisy cases (BSDF sampling alone has no
+// variance here) with probability below 0.1%, and a wrong weight or pdf fails.
 TEST_F(Furnace, MatchesTheClosedFormAtFiniteDepth) {
   LoadedScene s = load(path);
   const int depth = 4;
   const double expected = emission * (1 - std::pow(albedo, depth)) / (1 - albedo);
   for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light_only, LightStrategy::bsdf_only})
     for (const auto& name : test::all_sequence_names()) {
-      Film film(8, 8);
-      render_pass(s.view(), make_sequence(name, 3), {depth, 0, strategy}, film, 64);
-      auto [mean, se] = image_mean(film);
-      EXPECT_NEAR(mean, expected, 4 * se + 1e-4 * expected)
+      auto [mean, se] = mean_over_seeds(s.view(), name, {depth, 0, strategy}, 32);
+      EXPECT_NEAR(mean, expected, 4.5 * se + 1e-4 * expected)
           << name << ", strategy " << int(strategy) << ", standard error " << se;
     }
 }
@@ -87,10 +94,8 @@ TEST_F(Furnace, MatchesTheClosedFormWithRussianRoulette) {
   LoadedScene s = load(path);
   const double expected = emission / (1 - albedo);  // a^64 is far below the tolerance
   for (const char* name : {"random", "pmj02", "sobol-owen"}) {
-    Film film(8, 8);
-    render_pass(s.view(), make_sequence(name, 5), {64, 1, LightStrategy::mis}, film, 256);
-    auto [mean, se] = image_mean(film);
-    EXPECT_NEAR(mean, expected, 4 * se + 1e-4 * expected) << name << ", standard error " << se;
+    auto [mean, se] = mean_over_seeds(s.view(), name, {64, 1, LightStrategy::mis}, 128);
+    EXPECT_NEAR(mean, expected, 4.5 * se + 1e-4 * expected) << name << ", standard error " << se;
   }
 }
 

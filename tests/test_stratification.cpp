@@ -107,5 +107,21 @@ TEST(Halton, OwenScrambledPrefixesFillTheMixedRadixGrids) {
   }
 }
 
+// Pairs of one domain use distinct primes, so by the Chinese remainder theorem any
+// 2^a 17 consecutive indices also fill the grid of pair 0's x (base 2) against pair 3's x
+// (base 17) once, whatever the two patterns' random starts: the pixel and the first light
+// sample of a path are stratified jointly, which pmj02's independent pairs are not.
+TEST(Halton, PairsOfOneDomainAreJointlyStratified) {
+  Sequence halton = make_sequence("halton-owen", 6);
+  for (uint64_t domain : {0u, 8u, 4242u}) {
+    auto pixel = samples(halton, domain, 0, 256 * 17), light = samples(halton, domain, 3, 256 * 17);
+    std::vector<Point2> joint;
+    for (size_t i = 0; i < pixel.size(); ++i) joint.push_back({pixel[i].x, light[i].x});
+    for (uint32_t two = 1; two <= 256; two *= 2)
+      EXPECT_TRUE(each_cell_holds(std::span(joint).first(size_t(two) * 17), two, 17, 1))
+          << two << " x 17, domain " << domain;
+  }
+}
+
 }  // namespace
 }  // namespace pmj

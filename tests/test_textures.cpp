@@ -114,7 +114,7 @@ TEST_F(TexturedScene, LightSamplesReadTheEmissionTexture) {
   const Texture& t = s.textures[0];
   for (float a : {0.1f, 0.3f, 0.6f, 0.9f})
     for (float b : {0.2f, 0.7f}) {
-      LightSample l = lights.sample(a, {a, b});
+      LightSample l = lights.sample(a, {a, b}, {0.5f, 0.5f, 1.0f});
       glm::vec2 uv(l.position.x, 1.0f - l.position.y);
       EXPECT_NEAR(l.radiance.x, 2.0f * t.lookup(uv).x, 1e-5f) << a << ", " << b;
     }

@@ -42,6 +42,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
   constexpr float inv_pi = std::numbers::inv_pi_v<float>;
   glm::vec3 radiance(0.0f), throughput(1.0f);
   float bsdf_pdf = 0.0f;  // solid-angle density of the direction just sampled
+  glm::vec3 previous(0.0f);  // the vertex it was sampled at, where light sampling looked from
   for (int segments = 1;; ++segments) {
     Hit hit;
     if (!view.tracer.intersect(origin, direction, hit, std::numeric_limits<float>::infinity(), time)) break;
@@ -58,7 +59,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
       float weight = 1.0f;
       if (segments > 1 && settings.strategy == LightStrategy::light_only) weight = 0.0f;
       if (segments > 1 && settings.strategy == LightStrategy::mis) {
-        float light_pdf = view.lights.pdf_area(hit.mesh, hit.triangle, time) * hit.t * hit.t / cos_out;
+        float light_pdf = view.lights.pdf_area(hit.mesh, hit.triangle, previous, p, time) * hit.t * hit.t / cos_out;
         weight = power_heuristic(bsdf_pdf, light_pdf);
       }
       radiance += weight * throughput *
@@ -80,7 +81,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     glm::vec3 reflectance = albedo * inv_pi;
 
     if (settings.strategy != LightStrategy::bsdf_only && !view.lights.empty()) {
-      LightSample light = view.lights.sample(choices.x, samples.get(dimensions::light(bounce)), time);
+      LightSample light = view.lights.sample(choices.x, samples.get(dimensions::light(bounce)), p, time);
       glm::vec3 to_light = light.position - p;
       float distance2 = glm::dot(to_light, to_light);
       glm::vec3 wi = to_light / std::sqrt(distance2);
@@ -111,6 +112,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
       if (choices.y >= survive) break;
       throughput /= survive;
     }
+    previous = p;
     origin = offset_ray_origin(p, ng, wi, magnitude);
     direction = wi;
   }

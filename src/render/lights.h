@@ -1,8 +1,12 @@
 // The scene's emitters: every triangle with an emissive material, chosen in proportion to
-// its power and sampled uniformly by area. The choice is made in two steps, so that a
-// light's point keeps the stratification of its 2D sample: a separate number picks the
-// emissive mesh, and the sample's own x picks the triangle within it and is then rescaled
-// to place the point (a square light of two triangles is sampled as one square).
+// its power. The choice is made in two steps, so that a light's point keeps the
+// stratification of its 2D sample: a separate number picks the emissive mesh, and the
+// sample's own x picks the triangle within it and is then rescaled to place the point (a
+// square light of two triangles is sampled as one square). On the triangle, the point is
+// uniform in the solid angle it subtends from the point being lit (src/render/
+// spherical_triangle.h), which takes the light's cosine and 1/r^2 out of the estimate; where
+// that angle is small (little to gain) or nearly a hemisphere (the map degenerates), the
+// point is uniform by area.
 #pragma once
 
 #include <vector>
@@ -26,11 +30,11 @@ class Lights {
   explicit Lights(const Scene& scene);
 
   bool empty() const { return triangles_.empty(); }
-  // `choice` picks the emissive mesh, `u` the triangle and the point on it, at normalised
-  // shutter time `time`.
-  LightSample sample(float choice, Point2 u, float time = 0.0f) const;
-  // The area density with which sample() returns a point on (mesh, triangle) at `time`.
-  float pdf_area(uint32_t mesh, uint32_t triangle, float time = 0.0f) const;
+  // `choice` picks the emissive mesh, `u` the triangle and the point on it, as seen from
+  // `from`, at normalised shutter time `time`.
+  LightSample sample(float choice, Point2 u, glm::vec3 from, float time = 0.0f) const;
+  // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
+  float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
 
  private:
   struct Emitter {
@@ -40,6 +44,8 @@ class Lights {
     glm::vec3 p0, edge1, edge2, normal;
   };
   float area(const Emitter& e, float time) const;
+  // The emitter's corner and edges at `time`.
+  void corners(const Emitter& e, float time, glm::vec3& p0, glm::vec3& edge1, glm::vec3& edge2) const;
   struct EmissiveMesh {
     size_t first, end;  // its triangles: triangles_[first, end)
   };
