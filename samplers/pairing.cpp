@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -46,36 +45,35 @@ uint32_t cell(const std::array<uint32_t, Axes>& coordinates, const std::vector<i
   return c;
 }
 
-// Reorders level [s, 2s) of `order` (indices into the sequence) by random swaps that do not
-// raise the number of points sharing a cell, over the grids `cells_of(i, j)` gives for
-// pixel index i paired with order index j; stops when no cell is shared.
-void stratify_level(std::vector<uint32_t>& order, uint32_t s, int m, int grids,
-                    const std::function<void(uint32_t, uint32_t, uint32_t*)>& cells_of, SplitMix64& rng) {
-  const uint32_t cells = 1u << m;
-  std::vector<uint16_t> count(size_t(grids) * cells, 0);
-  std::vector<uint32_t> c(static_cast<size_t>(grids));
+// Reorders level [s, 2s) of `order` (indices into the sequence) by swaps that do not raise
+// the number of points sharing a cell of the grid `cell_of(i, j)` gives for pixel index i
+// paired with order index j; stops when no cell is shared. One side of each swap is a point
+// in a shared cell, found by rejection: near the end, when few cells are shared, two random
+// points would almost never touch one (the search then took 1.5 s for its five orders).
+template <class CellOf>
+void stratify_level(std::vector<uint32_t>& order, uint32_t s, int m, CellOf cell_of, SplitMix64& rng) {
+  std::vector<uint16_t> count(size_t(1) << m, 0);
   int64_t collisions = 0;
-  auto change = [&](uint32_t i, uint32_t j, int delta) {
-    cells_of(i, j, c.data());
-    for (int g = 0; g < grids; ++g) {
-      uint16_t& n = count[size_t(g) * cells + c[size_t(g)]];
-      if (delta > 0) collisions += n > 0, ++n;
-      else --n, collisions -= n > 0;
-    }
-  };
-  for (uint32_t i = 0; i < 2 * s; ++i) change(i, order[i], +1);
+  auto add = [&](uint32_t i, uint32_t j) { collisions += count[cell_of(i, j)]++ > 0; };
+  auto remove = [&](uint32_t i, uint32_t j) { collisions -= --count[cell_of(i, j)] > 0; };
+  for (uint32_t i = 0; i < 2 * s; ++i) add(i, order[i]);
   const uint64_t budget = 2048ull * s;
   for (uint64_t step = 0; step < budget && collisions > 0; ++step) {
-    uint32_t a = s + rng.below(s), b = s + rng.below(s);
+    // A shared cell holds a point of this level: the points below it fill a coarser grid
+    // that this one refines.
+    uint32_t a;
+    do a = s + rng.below(s);
+    while (count[cell_of(a, order[a])] < 2);
+    const uint32_t b = s + rng.below(s);
     if (a == b) continue;
-    int64_t before = collisions;
-    change(a, order[a], -1), change(b, order[b], -1);
-    change(a, order[b], +1), change(b, order[a], +1);
+    const int64_t before = collisions;
+    remove(a, order[a]), remove(b, order[b]);
+    add(a, order[b]), add(b, order[a]);
     if (collisions <= before) {
       std::swap(order[a], order[b]);
     } else {
-      change(a, order[b], -1), change(b, order[a], -1);
-      change(a, order[a], +1), change(b, order[b], +1);
+      remove(a, order[b]), remove(b, order[a]);
+      add(a, order[a]), add(b, order[b]);
     }
   }
 }
@@ -86,28 +84,31 @@ StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
   constexpr uint32_t size = 1u << log2_size;
   std::vector<std::array<uint32_t, 2>> p(size);
   for (uint32_t i = 0; i < size; ++i) p[i] = matrices.point(i);
-  for (auto* order : {&lens_, &time_, &time_with_lens_}) {
+  const std::array<std::vector<uint32_t>*, 5> orders = {&lens_, &light_, &bsdf_, &time_, &time_with_lens_};
+  for (auto* order : orders) {
     order->resize(size);
     for (uint32_t i = 0; i < size; ++i) (*order)[i] = i;
   }
   SplitMix64 rng(0x5eed);
   for (uint32_t s = 1; s < size; s *= 2) {
     const int m = std::countr_zero(s) + 1;
-    // A random start within the level, so that the search is not biased to the identity.
-    for (auto* order : {&lens_, &time_, &time_with_lens_})
+    // A random start within the level, so that the search is not biased to the identity, and
+    // so that the three 4D orders differ: paired with each other they are as if shuffled.
+    for (auto* order : orders)
       for (uint32_t k = s; k < 2 * s; ++k) std::swap((*order)[k], (*order)[s + rng.below(k - s + 1)]);
     const auto bits3 = stratum_bits(m, 3), bits4 = stratum_bits(m, 4), bits5 = stratum_bits(m, 5);
-    stratify_level(lens_, s, m, 1, [&](uint32_t i, uint32_t j, uint32_t* c) {
-      c[0] = cell<4>({p[i][0], p[j][0], p[i][1], p[j][1]}, bits4);
-    }, rng);
+    for (auto* order : {&lens_, &light_, &bsdf_})
+      stratify_level(*order, s, m, [&](uint32_t i, uint32_t j) {
+        return cell<4>({p[i][0], p[j][0], p[i][1], p[j][1]}, bits4);
+      }, rng);
     // Asking one time order to stratify both 3D and 5D left both short (3850 and 3978 of the
     // 4096 cells at the last level, against 4068 and about as many for one each).
-    stratify_level(time_, s, m, 1, [&](uint32_t i, uint32_t j, uint32_t* c) {
-      c[0] = cell<3>({p[i][0], p[j][0], p[i][1]}, bits3);
+    stratify_level(time_, s, m, [&](uint32_t i, uint32_t j) {
+      return cell<3>({p[i][0], p[j][0], p[i][1]}, bits3);
     }, rng);
-    stratify_level(time_with_lens_, s, m, 1, [&](uint32_t i, uint32_t j, uint32_t* c) {
-      uint32_t l = lens_[i];
-      c[0] = cell<5>({p[i][0], p[l][0], p[j][0], p[i][1], p[l][1]}, bits5);
+    stratify_level(time_with_lens_, s, m, [&](uint32_t i, uint32_t j) {
+      const uint32_t l = lens_[i];
+      return cell<5>({p[i][0], p[l][0], p[j][0], p[i][1], p[l][1]}, bits5);
     }, rng);
   }
 }

@@ -1,15 +1,18 @@
 // Combining 2D patterns into one higher-dimensional sample: the pixel position with the lens
-// position (4D, depth of field) and with the time (3D, motion blur), or all three (5D).
+// position (4D, depth of field), with the time (3D, motion blur), or all three (5D), and with
+// the first bounce's light point and BSDF direction (4D each).
 //
-//   naive       every pattern reads its points in the sequence's own order. For a digital
-//               sequence that pairs scrambles of the same points, which correlates them.
-//   shuffled    each pattern shuffles its own order (the default: Cook's decorrelation).
-//   stratified  the pixel reads the points in order and the lens and the time read them in
-//               fixed orders chosen so that every power-of-two prefix is stratified in 4D, 3D
-//               and 5D (the seed's "swap pairs until stratified"). The orders only reorder
-//               points within each level [2^k, 2^(k+1)), so each pattern's power-of-two
-//               prefixes keep their points, and an Owen scramble or digit xor of each
-//               coordinate keeps the strata.
+//   naive       the pixel, lens and time read their points in the sequence's own order. For a
+//               digital sequence that pairs scrambles of the same points, which correlates them.
+//   shuffled    each pattern shuffles its own order (Cook's decorrelation).
+//   stratified  the pixel reads the points in order and the others read them in fixed orders
+//               chosen so that every power-of-two prefix is stratified in 4D, 3D and 5D (the
+//               seed's "swap pairs until stratified"). The orders only reorder points within
+//               each level [2^k, 2^(k+1)), so each pattern's power-of-two prefixes keep their
+//               points, and an Owen scramble or digit xor of each coordinate keeps the strata.
+//               The light and BSDF orders are the pixel's partners only when the pixel is drawn.
+//
+// Patterns not named here (later bounces) are always shuffled.
 #pragma once
 
 #include <cstdint>
@@ -33,7 +36,7 @@ std::string_view pairing_name(Pairing pairing);
 // between the patterns.
 std::vector<int> stratum_bits(int m, int axes);
 
-// The lens and time orders for one digital sequence, computed once per process.
+// The orders for one digital sequence, computed once per process (about 0.05 s).
 class StratifiedOrders {
  public:
   static constexpr int log2_size = 12;
@@ -46,6 +49,10 @@ class StratifiedOrders {
   // a prefix of 8192 holds two points in half of its cells. A table of 2^15 would cure it:
   // the swap search then took 22 s and still left collisions.
   uint32_t lens(uint32_t i) const { return reordered(lens_, i); }
+  // The first bounce's light point and BSDF direction, each stratified with the pixel in 4D
+  // as the lens is, by orders of their own.
+  uint32_t light(uint32_t i) const { return reordered(light_, i); }
+  uint32_t bsdf(uint32_t i) const { return reordered(bsdf_, i); }
   // Time stratified with the pixel (3D), or with the pixel and the lens (5D).
   uint32_t time(uint32_t i, bool with_lens) const {
     return reordered(with_lens ? time_with_lens_ : time_, i);
@@ -58,7 +65,7 @@ class StratifiedOrders {
     constexpr uint32_t mask = (1u << log2_size) - 1;
     return (i & ~mask) | order[i & mask];
   }
-  std::vector<uint32_t> lens_, time_, time_with_lens_;
+  std::vector<uint32_t> lens_, light_, bsdf_, time_, time_with_lens_;
 };
 
 }  // namespace pmj

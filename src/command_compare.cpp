@@ -36,7 +36,7 @@ struct CompareOptions {
   bool fixed_pixel = false;
   int max_depth = 5;
   int roulette_depth = 3;
-  std::vector<std::string> pairings = {"shuffled"};
+  std::vector<std::string> pairings;  // empty: each sequence's default_pairing, unlabelled
   std::vector<std::string> screen_spaces = {"independent"};
   std::vector<double> adaptive;  // thresholds
   uint32_t min_spp = 16;
@@ -140,20 +140,22 @@ void run_compare(const CompareOptions& o) {
   const PixelSampling pixel = o.fixed_pixel ? PixelSampling::centre : PixelSampling::box;
 
   // Every sequence with every pairing and screen-space mode, checked before anything is
-  // rendered. A lone default leaves the label alone.
+  // rendered. The default pairing, and a lone default screen-space mode, leave the label alone.
   struct Variant {
     std::string name, label;
-    SampleLayout layout;
+    SampleLayout layout, adaptive_layout;
   };
   std::vector<Variant> variants;
-  const bool label_pairing = o.pairings != std::vector<std::string>{"shuffled"};
+  const bool label_pairing = !o.pairings.empty();
+  const std::vector<std::string> pairings = label_pairing ? o.pairings : std::vector<std::string>{""};
   const bool label_screen = o.screen_spaces != std::vector<std::string>{"independent"};
   for (const auto& name : o.sequences)
-    for (const auto& pairing_text : o.pairings)
+    for (const auto& pairing_text : pairings)
       for (const auto& screen_text : o.screen_spaces) {
-        Pairing pairing = *parse_pairing(pairing_text);
-        ScreenSpace screen = *parse_screen_space(screen_text);
         Sequence sequence = make_sequence(name, 1);
+        const Pairing pairing = pairing_text.empty() ? default_pairing(sequence, false) : *parse_pairing(pairing_text);
+        const Pairing adaptive_pairing = pairing_text.empty() ? default_pairing(sequence, true) : pairing;
+        ScreenSpace screen = *parse_screen_space(screen_text);
         if (!supports_pairing(sequence, pairing))
           throw std::runtime_error("--pairings: " + name + " cannot be paired '" + pairing_text + "'");
         if (!supports_screen_space(sequence, screen))
@@ -161,11 +163,11 @@ void run_compare(const CompareOptions& o) {
         std::string label = name;
         if (label_pairing) label += "/pairing=" + pairing_text;
         if (label_screen) label += "/screen=" + screen_text;
-        variants.push_back({name, label, {pixel, pairing, screen}});
+        variants.push_back({name, label, {pixel, pairing, screen}, {pixel, adaptive_pairing, screen}});
       }
 
   std::vector<Row> rows;
-  for (const auto& [name, label, layout] : variants) {
+  for (const auto& [name, label, layout, adaptive_layout] : variants) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());
@@ -221,7 +223,7 @@ void run_compare(const CompareOptions& o) {
         auto start = std::chrono::steady_clock::now();
         double start_cpu = cpu_seconds();
         std::vector<float> pixel_errors;
-        while (adaptive_pass(view, sequence, settings, film, adaptive, layout, pixel_errors).samples > 0) {}
+        while (adaptive_pass(view, sequence, settings, film, adaptive, adaptive_layout, pixel_errors).samples > 0) {}
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         cpus.push_back(cpu_seconds() - start_cpu);
         ErrorDistribution error = error_distribution(film_image(film), reference);
@@ -290,11 +292,10 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--seeds", o->seeds, "Seeds averaged (1..K)")->check(CLI::Range(1u, 4096u))->capture_default_str();
   cmd->add_flag("--fixed-pixel", o->fixed_pixel, "Sample every pixel at its centre");
   cmd->add_option("--pairings", o->pairings,
-                  "Pairings of the pixel, lens and time patterns to compare (naive, shuffled, stratified); rows "
-                  "other than a lone 'shuffled' are labelled NAME/pairing=P")
+                  "Pairings of the pixel's pattern with the others to compare (naive, shuffled, stratified); "
+                  "given, rows are labelled NAME/pairing=P. Default: each sequence's own, as render's")
       ->delimiter(',')
-      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
   cmd->add_option("--screen-spaces", o->screen_spaces,
                   "Screen-space modes to compare (independent, blocks, blue-noise); rows other than a lone "
                   "'independent' are labelled NAME/screen=S")

@@ -43,7 +43,7 @@ struct RenderOptions {
   std::string resume;
   std::string shutter;
   bool fixed_pixel = false;
-  std::string pairing = "shuffled";
+  std::string pairing;  // empty: the sequence's default_pairing
   std::string screen_space = "independent";
   double adaptive = 0;  // the threshold; 0: uniform sampling
   uint32_t min_spp = 16;
@@ -286,6 +286,7 @@ void run_render(RenderOptions o) {
     width = std::clamp(int(std::lround(512 * scene.camera.aspect)), 1, 16384);
   }
   Sequence sequence = make_sequence(o.sequence, o.seed);
+  if (o.pairing.empty()) o.pairing = pairing_name(default_pairing(sequence, o.adaptive > 0));
   if (!supports_pairing(sequence, *parse_pairing(o.pairing)))
     throw std::runtime_error("--pairing " + o.pairing + ": " + o.sequence +
                              " cannot be paired so (naive: sobol-rot, sobol-xor, sobol-owen, pmj02; stratified: "
@@ -339,11 +340,12 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--fixed-pixel", o->fixed_pixel,
                 "Sample every pixel at its centre: only the lens, time, light and BSDF dimensions vary");
   cmd->add_option("--pairing", o->pairing,
-                  "How the pixel, lens and time patterns combine: naive (each in the sequence's order: "
-                  "correlated), shuffled (each order shuffled), stratified (orders chosen so that every "
-                  "power-of-two prefix is stratified in 4D, 3D or 5D; digital sequences)")
-      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}))
-      ->capture_default_str();
+                  "How the pixel's pattern combines with the lens, time, first light point and first BSDF "
+                  "direction: naive (each in the sequence's order: correlated), shuffled (each order "
+                  "shuffled), stratified (orders chosen so that every power-of-two prefix is stratified "
+                  "in 4D, 3D or 5D). Default: stratified for sobol-xor, sobol-owen and pmj02, shuffled "
+                  "for the others and for adaptive renders")
+      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
   cmd->add_option("--screen-space", o->screen_space,
                   "How pixels' first samples relate across the screen: independent, blocks (stratified over "
                   "each 4x4 block of pixels) or blue-noise (placed by a blue-noise mask, for blue-noise error)")

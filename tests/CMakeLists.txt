@@ -60,13 +60,12 @@ foreach(defect light camera)
             --bad ${defect} --failure-dir ${reference_failures})
 endforeach()
 
-# The seed's findings on the discontinuous scenes: the area light alone, and pixel sampling
-# under two area lights and bounces (every dimension at once).
-add_test(NAME findings.teapots-arealight
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} teapots-arealight)
-add_test(NAME findings.teapots-checker
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} teapots-checker
-          --mixed-dimensions)
+# The seed's findings on the discontinuous scenes: pixel sampling (under two area lights, with
+# bounces), and the area light alone.
+foreach(scene teapots-checker teapots-arealight)
+  add_test(NAME findings.${scene}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene})
+endforeach()
 
 # Screen-space modes: the first samples' error moves to high frequencies, on pixel sampling
 # and on the area light alone.

@@ -4,18 +4,14 @@
 At powers of two, pmj02 and sobol-owen are the same (0,2)-sequence up to randomisation, so
 their RMSE must agree within 5%; both must lie far below random's (at least 2x at 256 spp:
 their error falls about as N^-0.75 on discontinuous images, random's as N^-0.5, so the gap
-grows by 4x over 1 to 256 spp); halton-owen must lie between pmj02 (less 5%) and random. With --mixed-dimensions (a scene
-whose noise comes from the pixel, the lights and the bounces at once) only its upper side is
-checked: Halton's pairs use distinct primes and are stratified jointly, pmj02's and
-sobol-owen's are independent of each other, so there halton-owen can fall below pmj02 (on
-teapots-checker, 0.92 of it at 256 spp); its ratio is printed and reported, not bounded.
+grows by 4x over 1 to 256 spp); halton-owen must lie between pmj02 (less 5%) and random.
 Every tolerance is widened by three standard errors of the compared means over the seeds.
 pmj02 must also improve at every step of 32, 48, 64, 100, 128, 256 spp: counts between
 powers of two must not degrade it.
 
 Prints the table it tested, and the ratios.
 
-Usage: findings_test.py PMJTRACE REPOSITORY NAME [--seeds K] [--mixed-dimensions]
+Usage: findings_test.py PMJTRACE REPOSITORY NAME [--seeds K]
 """
 
 import argparse
@@ -36,7 +32,6 @@ def main():
     parser.add_argument("repository", type=Path)
     parser.add_argument("name")
     parser.add_argument("--seeds", type=int, default=4)
-    parser.add_argument("--mixed-dimensions", action="store_true")
     args = parser.parse_args()
     try:
         rows = compare_on_reference(args.pmjtrace, args.repository, args.name,
@@ -68,10 +63,8 @@ def main():
     r_low, e_low = ratio("halton-owen", "pmj02", 256)
     r_high, e_high = ratio("halton-owen", "random", 256)
     print(f"256 spp: halton-owen / pmj02 = {r_low:.3f} +- {e_low:.3f}, halton-owen / random = {r_high:.3f}")
-    if r_high - 3 * e_high > 1:
-        failures.append("halton-owen is not below random at 256 spp")
-    if not args.mixed_dimensions and r_low + 3 * e_low < 0.95:
-        failures.append("halton-owen is more than 5% below pmj02 at 256 spp")
+    if r_low + 3 * e_low < 0.95 or r_high - 3 * e_high > 1:
+        failures.append("halton-owen does not lie between pmj02 and random at 256 spp")
     pmj02 = [mean_and_error("pmj02", spp)[0] for spp in SPP]
     between = [pmj02[i] / math.sqrt(pmj02[i - 1] * pmj02[i + 1]) for i in (1, 3)]
     print(f"pmj02 at 48 and 100 spp over the geometric mean of their neighbours: "

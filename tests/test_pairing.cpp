@@ -1,6 +1,7 @@
-// Pairing the pixel, lens and time patterns: the stratified orders reach full stratification
-// in 4D, 3D and 5D at every power-of-two prefix, through the renderer's own sample access, and
-// the three pairings differ in the error of a 4D integral as the seed says.
+// Pairing the pixel with the lens, time, first light point and first BSDF direction: the
+// stratified orders reach full stratification in 4D, 3D and 5D at every power-of-two prefix,
+// through the renderer's own sample access, and the three pairings differ in the error of a 4D
+// integral as the seed says.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -25,7 +26,7 @@ uint32_t cell(const std::vector<float>& coordinates, int m) {
 }
 
 struct Draw {
-  Point2 pixel, lens;
+  Point2 pixel, lens, light, bsdf;
   float time;
 };
 
@@ -36,14 +37,16 @@ std::vector<Draw> draws(const S& sequence, Pairing pairing, bool lens_drawn, uin
   std::vector<Draw> out;
   for (uint32_t i = 0; i < n; ++i) {
     samples.start(i);
-    out.push_back({samples.get(dimensions::pixel), samples.get(dimensions::lens), samples.get(dimensions::time).x});
+    out.push_back({samples.get(dimensions::pixel), samples.get(dimensions::lens), samples.get(dimensions::light(0)),
+                   samples.get(dimensions::bsdf(0)), samples.get(dimensions::time).x});
   }
   return out;
 }
 
-// Cells of the 4D (pixel + lens), 3D (pixel + time) or 5D grid holding a point, among the
-// first 2^m draws.
-enum class Combination { pixel_lens, pixel_time, all };
+// Cells of the 4D (pixel + lens, pixel + first light point, pixel + first BSDF direction),
+// 3D (pixel + time) or 5D (pixel + lens + time) grid holding a point, among the first 2^m
+// draws.
+enum class Combination { pixel_lens, pixel_light, pixel_bsdf, pixel_time, all };
 size_t occupied(const std::vector<Draw>& d, int m, Combination which) {
   std::set<uint32_t> cells;
   for (uint32_t i = 0; i < (1u << m); ++i) {
@@ -51,6 +54,12 @@ size_t occupied(const std::vector<Draw>& d, int m, Combination which) {
     switch (which) {
       case Combination::pixel_lens:
         cells.insert(cell({s.pixel.x, s.lens.x, s.pixel.y, s.lens.y}, m));
+        break;
+      case Combination::pixel_light:
+        cells.insert(cell({s.pixel.x, s.light.x, s.pixel.y, s.light.y}, m));
+        break;
+      case Combination::pixel_bsdf:
+        cells.insert(cell({s.pixel.x, s.bsdf.x, s.pixel.y, s.bsdf.y}, m));
         break;
       case Combination::pixel_time:
         cells.insert(cell({s.pixel.x, s.time, s.pixel.y}, m));
@@ -63,19 +72,22 @@ size_t occupied(const std::vector<Draw>& d, int m, Combination which) {
   return cells.size();
 }
 
-// With the pixel's samples read in order and the lens and time through the stratified orders,
-// every power-of-two prefix up to the table's 4096 holds one point in every cell, for several
+// With the pixel's samples read in order and the lens, time, first light point and first
+// BSDF direction through the stratified orders, every power-of-two prefix up to the table's
+// 4096 holds one point in every cell, for several
 // pixels and the three digital sequences that keep strata. Owen scrambling and digit xor map
 // dyadic cells onto dyadic cells, so the orders, computed on the bare points, survive. Past
 // the table, each block of 4096 is stratified on its own.
 TEST(StratifiedPairing, EveryPrefixFillsThe4D3DAnd5DGrids) {
+  static constexpr Combination four_d[] = {Combination::pixel_lens, Combination::pixel_light, Combination::pixel_bsdf};
   constexpr int table = StratifiedOrders::log2_size;
   auto check = [](const auto& sequence, const std::string& name) {
     for (uint64_t domain : {0u, 77u, 123456u}) {
       auto with_lens = draws(sequence, Pairing::stratified, true, domain, 3u << table);
       auto without = draws(sequence, Pairing::stratified, false, domain, 3u << table);
       for (int m = 1; m <= table; ++m) {
-        EXPECT_EQ(occupied(with_lens, m, Combination::pixel_lens), 1u << m) << name << " 4D, 2^" << m;
+        for (Combination c : four_d)
+          EXPECT_EQ(occupied(with_lens, m, c), 1u << m) << name << " 4D " << int(c) << ", 2^" << m;
         EXPECT_EQ(occupied(with_lens, m, Combination::all), 1u << m) << name << " 5D, 2^" << m;
         EXPECT_EQ(occupied(without, m, Combination::pixel_time), 1u << m) << name << " 3D, 2^" << m;
       }
@@ -83,7 +95,8 @@ TEST(StratifiedPairing, EveryPrefixFillsThe4D3DAnd5DGrids) {
         auto first = [&](const std::vector<Draw>& d) {
           return std::vector<Draw>(d.begin() + (block << table), d.begin() + ((block + 1) << table));
         };
-        EXPECT_EQ(occupied(first(with_lens), table, Combination::pixel_lens), 1u << table) << name << " block " << block;
+        for (Combination c : four_d)
+          EXPECT_EQ(occupied(first(with_lens), table, c), 1u << table) << name << " 4D " << int(c) << ", block " << block;
         EXPECT_EQ(occupied(first(with_lens), table, Combination::all), 1u << table) << name << " block " << block;
         EXPECT_EQ(occupied(first(without), table, Combination::pixel_time), 1u << table) << name << " block " << block;
       }

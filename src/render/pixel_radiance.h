@@ -36,6 +36,11 @@ concept OrderedSequence = requires(const S& s) { s.ordered_pattern(0, 0); };
 // Whether the sequence can be paired that way; `stratified` also needs a randomisation that
 // keeps the strata.
 bool supports_pairing(const Sequence& sequence, Pairing pairing);
+// What the command line uses unless told: stratified where the sequence supports it, for
+// uniform renders. Adaptive passes end inside a level [2^k, 2^(k+1)), whose points the
+// stratified orders scatter (on anchor cornell adaptive RMSE rose 4-7% with them, uniform
+// RMSE did not move), so adaptive renders are shuffled.
+Pairing default_pairing(const Sequence& sequence, bool adaptive);
 
 // Whether the sequence's patterns keep their strata under a digit xor, as screen-space modes
 // other than `independent` need.
@@ -59,7 +64,11 @@ class PixelSamples {
  public:
   // `lens_drawn`: whether samples use the lens, which decides the stratified time order.
   explicit PixelSamples(const S& sequence, SampleLayout layout = {}, bool lens_drawn = false)
-      : sequence_(sequence), pairing_(layout.pairing), screen_(layout.screen), lens_drawn_(lens_drawn) {
+      : sequence_(sequence),
+        pairing_(layout.pairing),
+        screen_(layout.screen),
+        pixel_drawn_(layout.pixel == PixelSampling::box),
+        lens_drawn_(lens_drawn) {
     if constexpr (OrderedSequence<S>)
       if (pairing_ == Pairing::stratified) orders_ = &StratifiedOrders::get(S::matrices);
     if (screen_ == ScreenSpace::blue_noise) mask_ = &BlueNoiseMask::get();
@@ -89,8 +98,10 @@ class PixelSamples {
     Pattern pattern;
   };
 
-  static constexpr bool paired(uint32_t dimension) {
-    return dimension == dimensions::pixel || dimension == dimensions::lens || dimension == dimensions::time;
+  // The patterns naive and stratified pairing read in order (or through an order).
+  bool paired(uint32_t dimension) const {
+    if (dimension == dimensions::pixel || dimension == dimensions::lens || dimension == dimensions::time) return true;
+    return orders_ && pixel_drawn_ && (dimension == dimensions::light(0) || dimension == dimensions::bsdf(0));
   }
 
   Pattern make_pattern(uint32_t dimension) const {
@@ -130,6 +141,8 @@ class PixelSamples {
     if (orders_) {
       if (dimension == dimensions::lens) return orders_->lens(index_);
       if (dimension == dimensions::time) return orders_->time(index_, lens_drawn_);
+      if (pixel_drawn_ && dimension == dimensions::light(0)) return orders_->light(index_);
+      if (pixel_drawn_ && dimension == dimensions::bsdf(0)) return orders_->bsdf(index_);
     }
     return index_;
   }
@@ -151,7 +164,7 @@ class PixelSamples {
   const S& sequence_;
   Pairing pairing_;
   ScreenSpace screen_;
-  bool lens_drawn_;
+  bool pixel_drawn_, lens_drawn_;
   const StratifiedOrders* orders_ = nullptr;
   const BlueNoiseMask* mask_ = nullptr;
   int x_ = 0, y_ = 0;

@@ -112,6 +112,10 @@ bool supports_pairing(const Sequence& sequence, Pairing pairing) {
       sequence);
 }
 
+Pairing default_pairing(const Sequence& sequence, bool adaptive) {
+  return !adaptive && supports_pairing(sequence, Pairing::stratified) ? Pairing::stratified : Pairing::shuffled;
+}
+
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
                       uint32_t count, SampleLayout layout, ClassSplit classes) {
   return render_pixels(view, sequence, settings, film, layout, classes, [count](size_t) { return count; });
