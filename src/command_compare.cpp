@@ -168,6 +168,10 @@ void run_compare(const CompareOptions& o) {
 
   std::vector<Row> rows;
   for (const auto& [name, label, layout, adaptive_layout] : variants) {
+    // One sample first: stratified pairing makes its orders once per process (0.16 s), which
+    // is no render's time.
+    for (const SampleLayout& l : {layout, adaptive_layout})
+      render_sample(view, make_sequence(name, 1), settings, width, height, 0, 0, 0, l);
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());

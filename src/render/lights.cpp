@@ -25,8 +25,9 @@ struct Subtended {
   double area;
 };
 
-std::optional<Subtended> subtended(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2, glm::vec3 from) {
-  const glm::dvec3 a = glm::dvec3(p0) - glm::dvec3(from), b = a + glm::dvec3(edge1), c = a + glm::dvec3(edge2);
+template <class Shape>
+std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
+  const glm::dvec3 a = glm::dvec3(t.p0) - glm::dvec3(from), b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
   const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   if (!(la > 0 && lb > 0 && lc > 0)) return std::nullopt;
   Subtended s{a / la, b / lb, c / lc, 0.0};
@@ -59,12 +60,12 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
     double mesh_total = 0;
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       glm::uvec3 tri = mesh.triangles[t];
-      const glm::vec3 p0 = mesh.positions[tri.x], edge1 = mesh.positions[tri.y] - p0,
-                      edge2 = mesh.positions[tri.z] - p0, cross = glm::cross(edge1, edge2);
-      float area = 0.5f * glm::length(cross);
+      const glm::vec3 p0 = mesh.positions[tri.x];
+      const Shape shape{p0, mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0};
+      const float area = shape.area();
       if (!(area > 0) || !(luminance > 0)) continue;
       index_of_[m][t] = int(triangles_.size());
-      triangles_.push_back({m, t, area, p0, edge1, edge2, glm::normalize(cross)});
+      triangles_.push_back({m, t, shape});
       power.push_back(luminance * area);
       mesh_total += power.back();
     }
@@ -83,24 +84,13 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
 }
 
 // The choice between triangles keeps the areas at shutter open: only its probabilities
-// must be known, and they are.
-float Lights::area(const Emitter& e, float time) const {
+// must be known, and they are; the density on a moving triangle takes its area at `time`.
+Lights::Shape Lights::shape(const Emitter& e, float time) const {
   const Mesh& mesh = scene_.meshes[e.mesh];
-  if (!mesh.moving()) return e.area;
-  glm::uvec3 tri = mesh.triangles[e.triangle];
-  glm::vec3 p0 = mesh.vertex(tri.x, time);
-  return 0.5f * glm::length(glm::cross(mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0));
-}
-
-void Lights::corners(const Emitter& e, float time, glm::vec3& p0, glm::vec3& edge1, glm::vec3& edge2) const {
-  const Mesh& mesh = scene_.meshes[e.mesh];
-  if (!mesh.moving()) {
-    p0 = e.p0, edge1 = e.edge1, edge2 = e.edge2;
-    return;
-  }
+  if (!mesh.moving()) return e.shape;
   const glm::uvec3 tri = mesh.triangles[e.triangle];
-  p0 = mesh.vertex(tri.x, time);
-  edge1 = mesh.vertex(tri.y, time) - p0, edge2 = mesh.vertex(tri.z, time) - p0;
+  const glm::vec3 p0 = mesh.vertex(tri.x, time);
+  return {p0, mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0};
 }
 
 LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
@@ -113,31 +103,30 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
   const Material& material = scene_.materials[mesh.material];
-  glm::vec3 p0, edge1, edge2;
-  corners(e, time, p0, edge1, edge2);
-  const glm::vec3 cross = glm::cross(edge1, edge2), normal = glm::normalize(cross);
+  const Shape s = shape(e, time);
+  const glm::vec3 cross = s.cross(), normal = glm::normalize(cross);
   glm::vec3 position;
   glm::vec2 b(0.0f);
   float pdf;
-  if (const auto seen = subtended(p0, edge1, edge2, from)) {
+  if (const auto seen = subtended(s, from)) {
     // The direction meets the triangle's plane at distance t; the density by area is the
     // solid angle's, 1 / area, times |cos| / t^2.
     const SphericalTriangle sphere = spherical_triangle(seen->a, seen->b, seen->c, seen->area);
     const glm::dvec3 d = sample_spherical_triangle(sphere, u), n(cross), origin(from);
-    const double t = glm::dot(glm::dvec3(p0) - origin, n) / glm::dot(d, n);
+    const double t = glm::dot(glm::dvec3(s.p0) - origin, n) / glm::dot(d, n);
     const glm::dvec3 x = origin + t * d;
     if (material.emission_texture.texture >= 0) {  // its barycentrics, to read the texture
-      const glm::dvec3 r = x - glm::dvec3(p0);
+      const glm::dvec3 r = x - glm::dvec3(s.p0);
       const double n2 = glm::dot(n, n);
-      b = {float(glm::dot(glm::cross(r, glm::dvec3(edge2)), n) / n2),
-           float(glm::dot(glm::cross(glm::dvec3(edge1), r), n) / n2)};
+      b = {float(glm::dot(glm::cross(r, glm::dvec3(s.edge2)), n) / n2),
+           float(glm::dot(glm::cross(glm::dvec3(s.edge1), r), n) / n2)};
     }
     position = glm::vec3(x);
     pdf = float(probability_[k] / sphere.area * std::abs(glm::dot(d, glm::dvec3(normal))) / (t * t));
   } else {
     b = uniform_triangle(u);
-    position = p0 + b.x * edge1 + b.y * edge2;
-    pdf = probability_[k] / area(e, time);
+    position = s.p0 + b.x * s.edge1 + b.y * s.edge2;
+    pdf = probability_[k] / (0.5f * glm::length(cross));
   }
   return {position, normal,
           surface_colour(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y, material.emission, material.emission_texture),
@@ -148,15 +137,13 @@ float Lights::pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::ve
   if (index_of_[mesh].empty()) return 0.0f;
   const int k = index_of_[mesh][triangle];
   if (k < 0) return 0.0f;
-  const Emitter& e = triangles_[k];
-  glm::vec3 p0, edge1, edge2;
-  corners(e, time, p0, edge1, edge2);
-  if (const auto seen = subtended(p0, edge1, edge2, from)) {
-    const glm::dvec3 w = glm::dvec3(point) - glm::dvec3(from), n = glm::normalize(glm::dvec3(glm::cross(edge1, edge2)));
+  const Shape s = shape(triangles_[k], time);
+  if (const auto seen = subtended(s, from)) {
+    const glm::dvec3 w = glm::dvec3(point) - glm::dvec3(from), n = glm::normalize(glm::dvec3(s.cross()));
     const double d2 = glm::dot(w, w);
     return float(probability_[k] / seen->area * std::abs(glm::dot(w, n)) / (d2 * std::sqrt(d2)));
   }
-  return probability_[k] / area(e, time);
+  return probability_[k] / s.area();
 }
 
 }  // namespace pmj

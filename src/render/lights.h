@@ -37,15 +37,19 @@ class Lights {
   float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
 
  private:
+  // A triangle as a corner and the edges from it.
+  struct Shape {
+    glm::vec3 p0, edge1, edge2;
+    glm::vec3 cross() const { return glm::cross(edge1, edge2); }
+    float area() const { return 0.5f * glm::length(cross()); }
+  };
   struct Emitter {
     uint32_t mesh, triangle;
-    float area;  // at shutter open; a moving emitter's changes with time
     // At shutter open, and for good when the mesh is static (sampling then reads no mesh).
-    glm::vec3 p0, edge1, edge2, normal;
+    Shape shape;
   };
-  float area(const Emitter& e, float time) const;
-  // The emitter's corner and edges at `time`.
-  void corners(const Emitter& e, float time, glm::vec3& p0, glm::vec3& edge1, glm::vec3& edge2) const;
+  // The emitter at `time`.
+  Shape shape(const Emitter& e, float time) const;
   struct EmissiveMesh {
     size_t first, end;  // its triangles: triangles_[first, end)
   };
