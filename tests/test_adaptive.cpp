@@ -143,15 +143,20 @@ TEST(NextPassCounts, MinimumFirstThenAQuarterAsAPowerOfTwoUpToTheMaximum) {
   EXPECT_EQ(next_pass_counts(film, adaptive_errors(film, 0), s)[1], 0u);
 }
 
-// One unconverged pixel keeps its 3x3 neighbourhood going and no more.
-TEST(NextPassCounts, DilateTheUnconvergedByOnePixel) {
+// One unconverged pixel keeps going those of its 3x3 neighbourhood that have fewer samples
+// than it, and no others.
+TEST(NextPassCounts, DilateTheUnconvergedByOnePixelUpToItsCount) {
   Film film = film_of(5, 5, 16, 0.5, 0.5);
+  film.at(3, 2).next = 20;
+  film.at(2, 1).next = 20;  // a neighbour as far along as the unconverged pixel
   std::vector<float> errors(25, 0.0f);
   errors[2 * 5 + 3] = 1.0f;  // pixel (3, 2)
   std::vector<uint32_t> counts = next_pass_counts(film, errors, {0.01, 16, 1024, 0});
   for (int y = 0; y < 5; ++y)
-    for (int x = 0; x < 5; ++x)
-      EXPECT_EQ(counts[size_t(y) * 5 + x] > 0, std::abs(x - 3) <= 1 && std::abs(y - 2) <= 1) << x << "," << y;
+    for (int x = 0; x < 5; ++x) {
+      const bool neighbour = std::abs(x - 3) <= 1 && std::abs(y - 2) <= 1;
+      EXPECT_EQ(counts[size_t(y) * 5 + x] > 0, neighbour && !(x == 2 && y == 1)) << x << "," << y;
+    }
 }
 
 // Inside an emitting sphere of albedo 0.5, paths of one segment see a constant 1 (a flat

@@ -135,12 +135,18 @@ std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> 
   std::vector<uint32_t> counts(film.pixels.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      bool active = false;
-      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !active; ++v)
-        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1) && !active; ++u)
-          active = unconverged[size_t(v) * w + u];
       const size_t i = size_t(y) * w + x;
       const uint32_t n = film.pixels[i].next;
+      // The one-pixel dilation: a pixel next to an unconverged one goes on while it has fewer
+      // samples than that neighbour. Its estimate then rests on as many samples as the
+      // neighbour's, which is what keeps an edge from freezing on a lucky one; beyond that
+      // the dilation would only spend samples where the pixel's own estimate says none are due.
+      bool active = unconverged[i];
+      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && !active; ++v)
+        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1) && !active; ++u) {
+          const size_t j = size_t(v) * w + u;
+          active = unconverged[j] && film.pixels[j].next > n;
+        }
       if (!active || n >= s.max_spp) continue;
       // A power of two: the pixel's samples stay whole blocks of its sequence, which a
       // progressive sequence stratifies best (at anchor cornell's 50-160 spp, 1-2% less error

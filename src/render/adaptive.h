@@ -25,8 +25,8 @@
 // Under the relative rule one pixel's difference is a one-sample estimate too, so its
 // error is the larger of the pixel's own and its mean over the window: a pixel stops only
 // when it and its neighbourhood look converged. Under either rule, pixels whose error is below
-// the threshold stop; every pixel next to one that goes on goes on too (a one-pixel
-// dilation), so that an edge is not frozen early.
+// the threshold stop; a pixel next to one that goes on goes on too while it has fewer samples
+// than that one (a one-pixel dilation), so that an edge is not frozen on a lucky estimate.
 #pragma once
 
 #include <cstdint>
@@ -56,8 +56,8 @@ struct AdaptiveSettings {
 // Per pixel, row-major; +inf where a class is still empty.
 std::vector<float> adaptive_errors(const Film& film, int pool_radius, AdaptiveRule rule = AdaptiveRule::relative);
 
-// How many samples each pixel gets next: none once it has converged (and no neighbour is
-// unconverged) or reached max_spp; up to min_spp first; then a quarter of what it has,
+// How many samples each pixel gets next: none once it has converged (and no unconverged
+// neighbour has more samples) or reached max_spp; up to min_spp first; then a quarter of what it has,
 // rounded down to a power of two, and at least 4, so that the classes stay equal.
 std::vector<uint32_t> next_pass_counts(const Film& film, std::span<const float> errors, const AdaptiveSettings& s);
 

@@ -66,6 +66,9 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
                   surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
     }
     if (segments >= settings.max_segments) break;
+    glm::vec3 albedo = surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
+    // A black surface (an emitter's, typically) reflects nothing: every further term is zero.
+    if (albedo == glm::vec3(0.0f)) break;
 
     // Both faces reflect; the shading frame faces the incoming ray.
     glm::vec3 facing = cos_out > 0 ? ng : -ng;
@@ -77,7 +80,6 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     }
     const uint32_t bounce = uint32_t(segments - 1);
     Point2 choices = samples.get(dimensions::choices(bounce));
-    glm::vec3 albedo = surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
     glm::vec3 reflectance = albedo * inv_pi;
 
     if (settings.strategy != LightStrategy::bsdf_only && !view.lights.empty()) {
