@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "integrator.h"
+#include "spherical_triangle.h"
 #include "sampling.h"
 
 namespace pmj {
@@ -199,6 +200,37 @@ TEST(LightSampling, KeepsTheStratificationOfItsSample) {
     return estimate_radiance(scene.view(), make_sequence(name, 3), origin, direction, settings, 32, 1024).standard_error;
   };
   EXPECT_LT(se("pmj02"), 0.1 * se("random"));
+}
+
+// The light point's density is the solid angle's exactly where the triangle spans 0.1 to 6 sr
+// (the renderer's range) and the area's elsewhere, whatever shortcut decides which: checked
+// from 40,000 points around and under the light, with spans from 1e-3 sr to nearly 2 pi.
+TEST(LightSampling, DensityIsBySolidAngleExactlyInItsRange) {
+  const FloorUnderLight scene;
+  const Mesh& mesh = scene.scene.meshes[1];
+  int by_solid_angle = 0, by_area = 0;
+  for (int i = 0; i < 40000; ++i) {
+    const double u = (i % 200 + 0.5) / 200, v = (i / 200 + 0.5) / 200;
+    // Dense near the light's plane; float, as the renderer's points are.
+    const glm::dvec3 from(glm::vec3(12 * u - 6, 1 - 8 * v * v, 3 * v - 1));
+    for (uint32_t t = 0; t < 2; ++t) {
+      const glm::uvec3 tri = mesh.triangles[t];
+      const glm::dvec3 p0(mesh.positions[tri.x]), p1(mesh.positions[tri.y]), p2(mesh.positions[tri.z]);
+      const glm::dvec3 point(glm::vec3((p0 + p1 + p2) / 3.0)), normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+      const double span = spherical_triangle_area(glm::normalize(p0 - from), glm::normalize(p1 - from),
+                                                  glm::normalize(p2 - from));
+      const glm::dvec3 w = point - from;
+      const double d2 = glm::dot(w, w);
+      const bool solid = span >= 0.1 && span <= 6.0;
+      // Each triangle has half the light's power.
+      const double expected = solid ? 0.5 / span * std::abs(glm::dot(w, normal)) / (d2 * std::sqrt(d2)) : 0.5 / 0.5;
+      ++(solid ? by_solid_angle : by_area);
+      ASSERT_NEAR(scene.lights.pdf_area(1, t, glm::vec3(from), glm::vec3(point)), expected, 1e-5 * expected)
+          << "from " << from.x << ", " << from.y << ", " << from.z << " (" << span << " sr)";
+    }
+  }
+  EXPECT_GT(by_solid_angle, 5000);
+  EXPECT_GT(by_area, 10000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, DirectLighting, testing::ValuesIn(test::all_sequence_names()),

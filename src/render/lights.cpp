@@ -28,6 +28,19 @@ struct Subtended {
 template <class Shape>
 std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
   const glm::dvec3 a = glm::dvec3(t.p0) - glm::dvec3(from), b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
+  // Most lights are seen from far enough to fall below the lower bound, and a bound settles
+  // that without the arctangent: every point of the triangle lies within the radius of its
+  // corners' centroid, so none is nearer than the centroid's distance less that radius, and
+  // the solid angle is at most the area over the square of that. (Margin for rounding.)
+  const glm::dvec3 centroid = (a + b + c) / 3.0;
+  const double radius2 = std::max({glm::dot(a - centroid, a - centroid), glm::dot(b - centroid, b - centroid),
+                                   glm::dot(c - centroid, c - centroid)});
+  const double distance = glm::length(centroid), radius = std::sqrt(radius2);
+  if (distance > radius) {
+    const double nearest = distance - radius;
+    const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+    if (area < 0.99 * min_spherical_area * nearest * nearest) return std::nullopt;
+  }
   const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   if (!(la > 0 && lb > 0 && lc > 0)) return std::nullopt;
   Subtended s{a / la, b / lb, c / lc, 0.0};
