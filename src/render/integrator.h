@@ -1,6 +1,7 @@
 // A unidirectional path tracer for Lambertian surfaces and one-sided Lambertian area
 // lights: next-event estimation and BSDF sampling, combined by multiple importance
-// sampling with the power heuristic, and Russian roulette past a configurable depth.
+// sampling with the power heuristic (light sampling alone at the last vertex), and Russian
+// roulette past a configurable depth.
 #pragma once
 
 #include <algorithm>
@@ -82,7 +83,12 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     Point2 choices = samples.get(dimensions::choices(bounce));
     glm::vec3 reflectance = albedo * inv_pi;
 
-    if (settings.strategy != LightStrategy::bsdf_only && !view.lights.empty()) {
+    // At the last vertex a BSDF direction could only find an emitter, which light sampling
+    // finds alone, by solid angle nearly in proportion to the integrand: there the light
+    // sample takes the full weight and the path ends, one closest-hit ray short.
+    const bool samples_lights = settings.strategy != LightStrategy::bsdf_only && !view.lights.empty();
+    const bool last = segments + 1 == settings.max_segments;
+    if (samples_lights) {
       LightSample light = view.lights.sample(choices.x, samples.get(dimensions::light(bounce)), p, time);
       glm::vec3 to_light = light.position - p;
       float distance2 = glm::dot(to_light, to_light);
@@ -95,13 +101,15 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
         // Stop short of the light's own surface.
         if (!view.tracer.occluded(shadow_origin, shadow / length, length * (1.0f - 0x1p-10f), time)) {
           float light_pdf = light.pdf_area * distance2 / cos_light;
-          float weight = settings.strategy == LightStrategy::mis
+          float weight = settings.strategy == LightStrategy::mis && !last
                              ? power_heuristic(light_pdf, cos_surface * inv_pi)
                              : 1.0f;
           radiance += weight * throughput * reflectance * cos_surface * light.radiance / light_pdf;
         }
       }
     }
+
+    if (last && samples_lights) break;
 
     glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(samples.get(dimensions::bsdf(bounce))));
     float cos_surface = glm::dot(ns, wi);
