@@ -106,8 +106,8 @@ struct FloorUnderLight {
 };
 
 // Sample `index` of pattern (trial, dimension pair): a trial is a domain, as a pixel is for
-// the renderer. A path of two segments draws the pairs of its first bounce only, and at()
-// would throw on any other.
+// the renderer. A path from the floor to the light (whose black surface ends it) draws the
+// pairs of its first bounce only, and at() would throw on any other.
 template <class S>
 class TrialSamples {
  public:
@@ -154,8 +154,10 @@ Estimate estimate_radiance(const SceneView& view, const Sequence& sequence, glm:
 
 class DirectLighting : public testing::TestWithParam<std::string> {};
 
-// Paths of two segments (camera to floor, floor to light) see the reflected direct light
-// a / pi * E(x) under every strategy. The tolerance is four standard errors of the mean of
+// Paths (camera to floor, floor to light) see the reflected direct light a / pi * E(x) under
+// every strategy. They may have three segments, so that the floor is not the last vertex,
+// where light sampling would take the full weight, and MIS weighs both strategies there; the
+// light's black surface ends them. The tolerance is four standard errors of the mean of
 // 32 trials (with 31 degrees of freedom, a false alarm in 2700 per case, 4% over the 108
 // cases) plus 1e-5 relative for float rounding, which is near 1e-7 per sample.
 TEST_P(DirectLighting, MatchesLambertPolygonIrradiance) {
@@ -179,7 +181,7 @@ TEST_P(DirectLighting, MatchesLambertPolygonIrradiance) {
       glm::dvec3 p(scene.point(hit));
       double expected = albedo / std::numbers::pi * lambert_irradiance(light, p, up, emission);
       auto [mean, se] =
-          estimate_radiance(scene.view(), sequence, origin, direction, {2, 0, strategy}, trials, count);
+          estimate_radiance(scene.view(), sequence, origin, direction, {3, 0, strategy}, trials, count);
       EXPECT_NEAR(mean, expected, 4 * se + 1e-5 * expected)
           << "strategy " << int(strategy) << ", at " << x.x << ", " << x.z << ", standard error " << se;
     }
