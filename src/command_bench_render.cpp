@@ -325,12 +325,12 @@ glm::vec3 bare_path(const SceneView& view, Ray ray, SplitMix64& rng, PathTotals&
     Hit hit;
     ++totals.closest_rays;
     if (!view.tracer.intersect(ray.origin, ray.direction, hit)) break;
-    // The last segment only mirrors the renderer's, whose MIS weighs the emitters it hits:
-    // without MIS its hit adds nothing, but both tracers cast the same rays.
-    if (segment == path_segments) break;
     SurfacePoint s = surface_point(view.scene, hit, ray.direction);
     // Emitters met by a bounce are next-event estimation's share: count only those seen directly.
     if (segment == 1 && s.front) radiance += s.material->emission;
+    // Where the renderer's paths end: on a black surface, and after the light sample of the
+    // last vertex, so that both tracers cast the same rays.
+    if (s.material->albedo == glm::vec3(0.0f)) break;
     glm::vec3 reflectance = s.material->albedo * inv_pi;
     LightSample light = random_light_point(view.lights, s.p, rng);
     if (auto shadow = shadow_ray(s, light)) {
@@ -338,6 +338,7 @@ glm::vec3 bare_path(const SceneView& view, Ray ray, SplitMix64& rng, PathTotals&
       if (!view.tracer.occluded(shadow->origin, shadow->direction, shadow->t_max))
         radiance += throughput * reflectance * shadow->weight * light.radiance;
     }
+    if (segment + 1 == path_segments) break;
     ray = cosine_bounce(s, rng);
     throughput *= s.material->albedo;  // f cos / pdf for a cosine-distributed direction
   }
