@@ -28,8 +28,8 @@ struct Subtended {
 template <class Shape>
 std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
   const glm::dvec3 a = glm::dvec3(t.p0) - glm::dvec3(from), b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
-  // Most lights are seen from far enough to fall below the lower bound, and a bound settles
-  // that without the arctangent: every point of the triangle lies within the radius of its
+  // A light seen from far off falls below the lower bound, and a bound settles that without
+  // the arctangent: every point of the triangle lies within the radius of its
   // corners' centroid, so none is nearer than the centroid's distance less that radius, and
   // the solid angle is at most the area over the square of that. (Margin for rounding.)
   const glm::dvec3 centroid = (a + b + c) / 3.0;
