@@ -30,6 +30,15 @@ void SeedSpread::add(const Film& film) {
   ++renders_;
 }
 
+void SeedSpread::merge(const SeedSpread& other) {
+  if (other.sum_.size() != sum_.size()) throw std::invalid_argument("SeedSpread: the other's size differs");
+  for (size_t i = 0; i < sum_.size(); ++i) {
+    sum_[i] += other.sum_[i];
+    sum_squares_[i] += other.sum_squares_[i];
+  }
+  renders_ += other.renders_;
+}
+
 std::vector<double> SeedSpread::variances() const {
   if (renders_ < 2) throw std::logic_error("SeedSpread: a variance needs two renders");
   const double k = renders_;
@@ -39,6 +48,18 @@ std::vector<double> SeedSpread::variances() const {
     v[i] = spread.x + spread.y + spread.z;
   }
   return v;
+}
+
+double debiased_allocation_ratio(const SeedSpread& first, const SeedSpread& second, double alpha) {
+  SeedSpread both = first;
+  both.merge(second);
+  const double together = best_allocation_ratio(both.variances(), alpha);
+  const double apart =
+      0.5 * (best_allocation_ratio(first.variances(), alpha) + best_allocation_ratio(second.variances(), alpha));
+  // bias(k) = c / (k - 1): together = r + c / (k - 1), apart = r + c * mean(1 / (k_i - 1)).
+  const double bias_together = 1.0 / (both.renders() - 1);
+  const double bias_apart = 0.5 * (1.0 / (first.renders() - 1) + 1.0 / (second.renders() - 1));
+  return together - (apart - together) * bias_together / (bias_apart - bias_together);
 }
 
 }  // namespace pmj

@@ -23,6 +23,8 @@ class SeedSpread {
  public:
   explicit SeedSpread(size_t pixels) : sum_(pixels), sum_squares_(pixels) {}
   void add(const Film& film);
+  // As if `other`'s renders had been added to these.
+  void merge(const SeedSpread& other);
   int renders() const { return renders_; }
   std::vector<double> variances() const;  // needs two renders
 
@@ -30,5 +32,12 @@ class SeedSpread {
   std::vector<glm::dvec3> sum_, sum_squares_;
   int renders_ = 0;
 };
+
+// best_allocation_ratio from the variances over two sets of renders, with the bias of their
+// noise taken out. Noisy variances look like differences between pixels worth exploiting, so
+// the ratio of variances over k renders comes out low, by about c / (k - 1) (the variance of
+// a variance estimate falls as 1/(k - 1)); the ratio over each set alone and over both
+// together give c. Both sets need two renders.
+double debiased_allocation_ratio(const SeedSpread& first, const SeedSpread& second, double alpha);
 
 }  // namespace pmj

@@ -1,6 +1,7 @@
 // `pmjtrace compare`: image error against a reference, per sequence and sample count,
 // averaged over seeds, with the render time: the seed's "comparison of sequences".
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -40,7 +42,7 @@ struct CompareOptions {
   std::vector<std::string> screen_spaces = {"independent"};
   std::vector<double> adaptive;  // thresholds
   uint32_t min_spp = 16;
-  int adaptive_pool = 1;
+  std::optional<int> adaptive_pool;
   std::string adaptive_rule = "relative";
   std::string csv;
 };
@@ -96,9 +98,11 @@ struct Row {
   double rmse_mean, rmse_std, seconds_mean, samples_per_second, cpu_seconds_mean;
   double blurred_rmse_mean, blurred_rmse_std, low_frequency_power_mean, low_frequency_power_std;  // error_distribution.h
   // Uniform rows over two seeds or more (else NaN): the rate alpha at which the pixels'
-  // variance falls (as n^(-2 alpha)), and the RMSE ratio of the best allocation at that rate.
+  // variance falls (as n^(-2 alpha)), and the RMSE ratio of the best allocation at that rate;
+  // over four or more, that ratio with the bias of the seeds' noise taken out.
   double error_rate = std::numeric_limits<double>::quiet_NaN();
   double best_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
+  double debiased_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The rate at which the total variance falls from count a to count b: alpha in n^(-2 alpha).
@@ -175,8 +179,10 @@ void run_compare(const CompareOptions& o) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());
-    // 48 bytes per pixel and count, so only where there is a spread to measure.
-    std::vector<SeedSpread> spread(o.seeds >= 2 ? spp.size() : 0, SeedSpread(size_t(width) * height));
+    // spread[k][parity]: over the even and the odd seeds. 96 bytes per pixel and count, so
+    // only where there is a spread to measure.
+    std::vector<std::array<SeedSpread, 2>> spread(
+        o.seeds >= 2 ? spp.size() : 0, {SeedSpread(size_t(width) * height), SeedSpread(size_t(width) * height)});
     for (uint32_t s = 0; s < o.seeds; ++s) {
       Sequence sequence = make_sequence(name, s + 1);
       Film film(width, height);
@@ -189,7 +195,7 @@ void run_compare(const CompareOptions& o) {
         elapsed += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         elapsed_cpu += cpu_seconds() - start_cpu;
         done = spp[k];
-        if (!spread.empty()) spread[k].add(film);
+        if (!spread.empty()) spread[k][s % 2].add(film);
         ErrorDistribution error = error_distribution(film_image(film), reference);
         rmse[k].push_back(error.rmse);
         blurred[k].push_back(error.blurred_rmse);
@@ -198,10 +204,11 @@ void run_compare(const CompareOptions& o) {
         cpu[k].push_back(elapsed_cpu);
       }
     }
-    std::vector<double> total_variance;
-    for (const SeedSpread& v : spread) {
-      const std::vector<double> variances = v.variances();
-      total_variance.push_back(std::accumulate(variances.begin(), variances.end(), 0.0));
+    std::vector<std::vector<double>> variances;  // over all seeds, per count
+    for (const auto& [even, odd] : spread) {
+      SeedSpread all = even;
+      all.merge(odd);
+      variances.push_back(all.variances());
     }
     const size_t first_row = rows.size();
     for (size_t k = 0; k < spp.size(); ++k) {
@@ -213,13 +220,17 @@ void run_compare(const CompareOptions& o) {
       if (spread.empty()) continue;
       Row& row = rows[first_row + k];
       const size_t j = k > 0 ? k - 1 : std::min(k + 1, spp.size() - 1);
-      row.error_rate = j == k ? 0.5 : variance_rate(total_variance[j], total_variance[k], spp[j], spp[k]);
-      row.best_allocation_ratio = best_allocation_ratio(spread[k].variances(), row.error_rate);
+      auto total = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+      row.error_rate = j == k ? 0.5 : variance_rate(total(variances[j]), total(variances[k]), spp[j], spp[k]);
+      row.best_allocation_ratio = best_allocation_ratio(variances[k], row.error_rate);
+      if (o.seeds >= 4)
+        row.debiased_allocation_ratio = debiased_allocation_ratio(spread[k][0], spread[k][1], row.error_rate);
     }
     // Adaptive renders up to the largest count, each from scratch: one row per threshold.
     for (double threshold : o.adaptive) {
-      const AdaptiveSettings adaptive{threshold, o.min_spp, spp.back(), o.adaptive_pool,
-                                      *parse_adaptive_rule(o.adaptive_rule)};
+      const AdaptiveRule rule = *parse_adaptive_rule(o.adaptive_rule);
+      const AdaptiveSettings adaptive{threshold, o.min_spp, spp.back(), o.adaptive_pool.value_or(default_pool_radius(rule)),
+                                      rule};
       std::vector<double> errors, times, cpus, samples, blurred, low_power;
       for (uint32_t s = 0; s < o.seeds; ++s) {
         Sequence sequence = make_sequence(name, s + 1);
@@ -251,26 +262,29 @@ void run_compare(const CompareOptions& o) {
               "pixel over its mean (white noise = 1)\n");
   if (o.seeds >= 2)
     std::printf("best alloc: the RMSE ratio an oracle's allocation of the same samples to pixels would reach, with "
-                "each pixel's variance falling as n^(-2 alpha), alpha measured over the seeds\n");
-  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s %6s %10s\n", "sequence", "spp", "rmse", "rmse sd",
-              "seconds", "cpu s", "Msamples/s", "blurred rmse", "low power", "alpha", "best alloc");
+                "each pixel's variance falling as n^(-2 alpha), alpha measured over the seeds; it comes out low "
+                "by about c / (seeds - 1), and debiased takes that out, c measured from half of the seeds\n");
+  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s %6s %10s %8s\n", "sequence", "spp", "rmse", "rmse sd",
+              "seconds", "cpu s", "Msamples/s", "blurred rmse", "low power", "alpha", "best alloc", "debiased");
   for (const Row& r : rows)
-    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f %6.2f %10.3f\n", r.sequence.c_str(),
-                r.spp, r.rmse_mean, r.rmse_std, r.seconds_mean, r.cpu_seconds_mean, r.samples_per_second * 1e-6,
-                r.blurred_rmse_mean, r.low_frequency_power_mean, r.error_rate, r.best_allocation_ratio);
+    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f %6.2f %10.3f %8.3f\n",
+                r.sequence.c_str(), r.spp, r.rmse_mean, r.rmse_std, r.seconds_mean, r.cpu_seconds_mean,
+                r.samples_per_second * 1e-6, r.blurred_rmse_mean, r.low_frequency_power_mean, r.error_rate,
+                r.best_allocation_ratio, r.debiased_allocation_ratio);
   if (!o.csv.empty()) {
     std::string temporary = o.csv + ".partial";
     {
       std::ofstream out(temporary);
       out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,"
              "blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,"
-             "best_allocation_ratio\n";
+             "best_allocation_ratio,debiased_allocation_ratio\n";
       out.precision(9);
       for (const Row& r : rows)
         out << o.scene << ',' << r.sequence << ',' << r.spp << ',' << o.seeds << ',' << r.rmse_mean << ','
             << r.rmse_std << ',' << r.seconds_mean << ',' << r.samples_per_second << ',' << r.cpu_seconds_mean << ','
             << floor << ',' << r.blurred_rmse_mean << ',' << r.blurred_rmse_std << ',' << r.low_frequency_power_mean
-            << ',' << r.low_frequency_power_std << ',' << r.error_rate << ',' << r.best_allocation_ratio << '\n';
+            << ',' << r.low_frequency_power_std << ',' << r.error_rate << ',' << r.best_allocation_ratio
+            << ',' << r.debiased_allocation_ratio << '\n';
       if (!out) throw std::runtime_error(o.csv + ": cannot write");
     }
     std::filesystem::rename(temporary, o.csv);

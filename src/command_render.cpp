@@ -48,7 +48,7 @@ struct RenderOptions {
   double adaptive = 0;  // the threshold; 0: uniform sampling
   uint32_t min_spp = 16;
   uint32_t max_spp = 0;  // 0: --spp
-  int adaptive_pool = 1;
+  std::optional<int> adaptive_pool;
   std::string adaptive_rule = "relative";
   std::string png_spp;
   bool even_odd_classes = false;
@@ -192,8 +192,9 @@ void debug_sample(const RenderOptions& o, const SceneView& view, const Sequence&
 void render_progressively(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
                           const PathSettings& settings, Film& film, double seconds_before) {
   const bool adaptive = o.adaptive > 0;
-  const AdaptiveSettings adaptive_settings{o.adaptive, o.min_spp, o.max_spp ? o.max_spp : o.spp, o.adaptive_pool,
-                                           *parse_adaptive_rule(o.adaptive_rule)};
+  const AdaptiveRule rule = *parse_adaptive_rule(o.adaptive_rule);
+  const AdaptiveSettings adaptive_settings{o.adaptive, o.min_spp, o.max_spp ? o.max_spp : o.spp,
+                                           o.adaptive_pool.value_or(default_pool_radius(rule)), rule};
   const uint32_t target = adaptive ? adaptive_settings.max_spp : o.spp;
   auto most_samples = [&] {
     uint32_t n = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -33,7 +34,8 @@ CLI::Validator multiple_of_four_validator();
 
 // --min-spp, --adaptive-pool and --adaptive-rule, shared by the commands that sample
 // adaptively.
-void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius, std::string& rule);
+// `pool_radius` stays empty unless given: each rule has its own (default_pool_radius).
+void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule);
 
 // A validator for seeds: non-negative integers (CLI11 would wrap "-3" around silently).
 CLI::Validator seed_validator();

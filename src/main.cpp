@@ -36,7 +36,7 @@ CLI::Validator multiple_of_four_validator() {
                         "MULTIPLE OF 4");
 }
 
-void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius, std::string& rule) {
+void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule) {
   command.add_option("--adaptive-rule", rule,
                      "Adaptive: relative (the class difference over the square root of brightness, as Cycles' "
                      "below 1) or least-squares (the deviation of the pixel's mean over the square root of its "
@@ -50,10 +50,9 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, int& pool_radius
       ->capture_default_str();
   command.add_option("--adaptive-pool", pool_radius,
                      "Adaptive: the window of (2r+1)^2 pixels a pixel's error is pooled over (0: its own). Relative rule: "
-                     "the larger of its own error and the window's mean; least-squares: the window sets the "
-                     "sequence's gain over independent samples")
-      ->check(CLI::Range(0, 8))
-      ->capture_default_str();
+                     "the larger of its own error and the window's mean (default 1); least-squares: the window sets "
+                     "the sequence's gain over independent samples (default 4)")
+      ->check(CLI::Range(0, 8));
 }
 
 CLI::Validator seed_validator() {

@@ -65,7 +65,7 @@ ls "$work" | grep -q partial && fail "a partial file was left behind"
 render --spp 16 --max-depth 3 -o "$work/ref.exr" || fail "reference render"
 "$pmjtrace" compare "$scene" --reference "$work/ref.exr" --sequences pmj02,random --spp 4,16 --seeds 1 \
   --max-depth 3 --csv "$work/cmp.csv" > "$work/cmp.txt" 2> "$work/log" || fail "compare: $(cat "$work/log")"
-head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,best_allocation_ratio' \
+head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,best_allocation_ratio,debiased_allocation_ratio' \
   || fail "CSV header: $(head -1 "$work/cmp.csv")"
 [ "$(tail -n +2 "$work/cmp.csv" | wc -l)" -eq 4 ] || fail "expected 4 CSV rows"
 awk -F, '$2 == "pmj02" && $3 == 16 { exit !($5 == 0) }' "$work/cmp.csv" || fail "pmj02 seed 1 at 16 spp is not its own reference"

@@ -67,6 +67,39 @@ TEST(AdaptiveErrors, LeastSquaresScalesThePixelsOwnNoiseByTheWindowsGain) {
   EXPECT_EQ(adaptive_errors(film, 1, AdaptiveRule::least_squares)[0], 0.0f);
 }
 
+// Both rules' windows, of any radius and clipped at the image's edges, against sums taken
+// pixel by pixel (the rules sum along rows, then columns).
+TEST(AdaptiveErrors, WindowsOfAnyRadiusHoldTheirPixels) {
+  constexpr int w = 7, h = 5;
+  Film film(w, h);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  for (PixelSums& p : film.pixels) p = pixel_of(8, u(rng), u(rng), 0.1 * u(rng));
+  for (int r : {1, 2, 4}) {
+    const std::vector<float> own = adaptive_errors(film, 0), relative = adaptive_errors(film, r),
+                             least_squares = adaptive_errors(film, r, AdaptiveRule::least_squares);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double own_sum = 0, classes = 0, independent = 0;
+        int n = 0;
+        for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
+          for (int c = std::max(0, x - r); c <= std::min(w - 1, x + r); ++c, ++n) {
+            const PixelSums& q = film.at(c, v);
+            own_sum += own[size_t(v) * w + c];
+            const glm::dvec3 d = q.mean() - q.class_mean(0);
+            classes += glm::dot(d, d);
+            const glm::dvec3 m = q.mean(), spread = (q.sum_squares / 8.0 - m * m) * (8.0 / 7.0);
+            independent += (spread.x + spread.y + spread.z) / 8;
+          }
+        const size_t i = size_t(y) * w + x;
+        EXPECT_NEAR(relative[i], std::max(double(own[i]), own_sum / n), 1e-6) << x << "," << y << " r " << r;
+        const glm::dvec3 m = film.pixels[i].mean(), spread = (film.pixels[i].sum_squares / 8.0 - m * m) * (8.0 / 7.0);
+        const double expected = std::sqrt(classes / independent * (spread.x + spread.y + spread.z) / 8 / 8);
+        EXPECT_NEAR(least_squares[i], expected, 1e-6 * expected) << x << "," << y << " r " << r;
+      }
+  }
+}
+
 // The least-squares rule gives each pixel samples in proportion to its noise. Two halves of
 // a film draw independent normal samples (the classes by the PMJ rule), one with 4x the
 // other's standard deviation. The rule's stopping is scale-free: the noisy half stops where

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "allocation_bound.h"
@@ -43,6 +45,31 @@ TEST(AllocationBound, ConvergedPixelsTakeNoSamples) {
   EXPECT_EQ(best_allocation_ratio(std::vector<double>{0.0, 0.0}, 0.5), 1.0);
 }
 
+// Variances measured over a few renders are noisy, and the noise looks like differences
+// between pixels: the ratio from them comes out low. Half of 20,000 pixels have 16 times the
+// variance of the others (bound 2.5 / sqrt(8.5) = 0.857); over 16 renders the plain ratio
+// is low by about 0.014 (0.0165 of it, from 1/15 of the chi-square's relative variance), the
+// debiased one is within 0.001 in simulations, and their spread over pixels is under 0.001.
+TEST(AllocationBound, DebiasingTakesOutTheSeedsNoise) {
+  constexpr int pixels = 20000;
+  std::vector<double> truth(pixels);
+  for (int i = 0; i < pixels; ++i) truth[size_t(i)] = i % 2 ? 1.0 : 16.0;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  std::array<SeedSpread, 2> halves{SeedSpread(pixels), SeedSpread(pixels)};
+  for (int render = 0; render < 16; ++render) {
+    Film film(pixels, 1);
+    // The variance counts R, G and B; the value's lies in R alone.
+    for (int i = 0; i < pixels; ++i) film.at(i, 0).add(0, glm::dvec3(std::sqrt(truth[size_t(i)]) * normal(rng), 0, 0));
+    halves[size_t(render % 2)].add(film);
+  }
+  SeedSpread all = halves[0];
+  all.merge(halves[1]);
+  const double bound = best_allocation_ratio(truth, 0.5);
+  EXPECT_LT(best_allocation_ratio(all.variances(), 0.5), bound - 0.01);
+  EXPECT_NEAR(debiased_allocation_ratio(halves[0], halves[1], 0.5), bound, 0.004);
+}
+
 TEST(SeedSpread, UnbiasedVarianceOverRenders) {
   SeedSpread spread(2);
   for (double value : {1.0, 2.0, 6.0}) {
@@ -56,6 +83,20 @@ TEST(SeedSpread, UnbiasedVarianceOverRenders) {
   EXPECT_NEAR(v[0], 7.0 + 28.0, 1e-12);
   EXPECT_NEAR(v[1], 0.0, 1e-12);
   EXPECT_EQ(spread.renders(), 3);
+}
+
+TEST(SeedSpread, MergedIsAsIfAddedTogether) {
+  SeedSpread together(1), first(1), second(1);
+  for (double value : {1.0, 2.0, 6.0, -3.0}) {
+    Film film(1, 1);
+    film.at(0, 0).add(1, glm::dvec3(value, 1.0, 0.5 * value));
+    together.add(film);
+    (value > 1.5 ? first : second).add(film);
+  }
+  first.merge(second);
+  EXPECT_EQ(first.renders(), 4);
+  EXPECT_NEAR(first.variances()[0], together.variances()[0], 1e-12);
+  EXPECT_THROW(first.merge(SeedSpread(2)), std::invalid_argument);
 }
 
 TEST(SeedSpread, RefusesOneRenderAndOtherSizes) {

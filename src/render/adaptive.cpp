@@ -27,6 +27,10 @@ float relative_error(const PixelSums& p) {
 // independent samples would give.
 struct MeanVariance {
   double classes = 0, independent = 0;
+  MeanVariance& operator+=(const MeanVariance& o) {
+    classes += o.classes, independent += o.independent;
+    return *this;
+  }
 };
 
 MeanVariance mean_variance(const PixelSums& p) {
@@ -46,9 +50,40 @@ void for_rows(const Film& film, Row row) {
 
 constexpr float unknown_error = std::numeric_limits<float>::infinity();
 
+// Per pixel, the sum of `values` over its window of (2r + 1)^2 pixels clipped to the image,
+// and how many pixels that is: summed along the rows, then along the columns, 2(2r + 1)
+// additions a pixel rather than (2r + 1)^2. Direct sums rather than running ones, which
+// would subtract: an infinite value (an unknown error) stays infinite, and a sum of
+// non-negative values cannot come out negative.
+template <class T>
+std::pair<std::vector<T>, std::vector<int>> window_sums(const Film& film, const std::vector<T>& values, int r) {
+  const int w = film.width, h = film.height;
+  std::vector<T> rows(values.size());
+  for_rows(film, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      T sum{};
+      for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) sum += values[size_t(y) * w + col];
+      rows[size_t(y) * w + x] = sum;
+    }
+  });
+  std::vector<T> sums(values.size());
+  std::vector<int> counts(values.size());
+  for_rows(film, [&](int y) {
+    const int top = std::max(0, y - r), bottom = std::min(h - 1, y + r);
+    for (int x = 0; x < w; ++x) {
+      T sum{};
+      for (int row = top; row <= bottom; ++row) sum += rows[size_t(row) * w + x];
+      const size_t i = size_t(y) * w + x;
+      sums[i] = sum;
+      counts[i] = (bottom - top + 1) * (std::min(w - 1, x + r) - std::max(0, x - r) + 1);
+    }
+  });
+  return {std::move(sums), std::move(counts)};
+}
+
 // The relative rule: the larger of a pixel's own error and its window's mean.
 std::vector<float> relative_errors(const Film& film, int r) {
-  const int w = film.width, h = film.height;
+  const int w = film.width;
   std::vector<float> own(film.pixels.size());
   for_rows(film, [&](int y) {
     for (int x = 0; x < w; ++x) {
@@ -57,20 +92,9 @@ std::vector<float> relative_errors(const Film& film, int r) {
     }
   });
   if (r == 0) return own;
+  const auto [sums, counts] = window_sums(film, std::vector<double>(own.begin(), own.end()), r);
   std::vector<float> errors(own.size());
-  for_rows(film, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      double sum = 0;
-      int n = 0;
-      for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
-        for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
-          sum += own[size_t(row) * w + col];
-          ++n;
-        }
-      const size_t i = size_t(y) * w + x;
-      errors[i] = std::max(own[i], float(sum / n));
-    }
-  });
+  for (size_t i = 0; i < errors.size(); ++i) errors[i] = std::max(own[i], float(sums[i] / counts[i]));
   return errors;
 }
 
@@ -79,31 +103,23 @@ std::vector<float> relative_errors(const Film& film, int r) {
 // estimates over the window (the sequence's gain over independent samples varies slowly
 // across the screen, the pixel's own noise level need not).
 std::vector<float> least_squares_errors(const Film& film, int r) {
-  const int w = film.width, h = film.height;
+  const int w = film.width;
   std::vector<MeanVariance> variances(film.pixels.size());
   for_rows(film, [&](int y) {
     for (int x = 0; x < w; ++x)
       if (classes_filled(film.at(x, y))) variances[size_t(y) * w + x] = mean_variance(film.at(x, y));
   });
+  const auto [window, unused] = window_sums(film, variances, r);
   std::vector<float> errors(film.pixels.size());
-  for_rows(film, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      const PixelSums& p = film.at(x, y);
-      const size_t i = size_t(y) * w + x;
-      if (!classes_filled(p)) {
-        errors[i] = unknown_error;
-        continue;
-      }
-      double classes = 0, independent = 0;
-      for (int row = std::max(0, y - r); row <= std::min(h - 1, y + r); ++row)
-        for (int col = std::max(0, x - r); col <= std::min(w - 1, x + r); ++col) {
-          classes += variances[size_t(row) * w + col].classes;
-          independent += variances[size_t(row) * w + col].independent;
-        }
-      const double gain = independent > 0 ? classes / independent : 0.0;
-      errors[i] = float(std::sqrt(gain * variances[i].independent / p.samples()));
+  for (size_t i = 0; i < errors.size(); ++i) {
+    const PixelSums& p = film.pixels[i];
+    if (!classes_filled(p)) {
+      errors[i] = unknown_error;
+      continue;
     }
-  });
+    const double gain = window[i].independent > 0 ? window[i].classes / window[i].independent : 0.0;
+    errors[i] = float(std::sqrt(gain * variances[i].independent / p.samples()));
+  }
   return errors;
 }
 
@@ -114,6 +130,8 @@ std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name) {
     if (adaptive_rule_name(r) == name) return r;
   return std::nullopt;
 }
+
+int default_pool_radius(AdaptiveRule rule) { return rule == AdaptiveRule::least_squares ? 4 : 1; }
 
 std::string_view adaptive_rule_name(AdaptiveRule rule) {
   return rule == AdaptiveRule::relative ? "relative" : "least-squares";

@@ -45,6 +45,12 @@ enum class AdaptiveRule { relative, least_squares };
 std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name);
 std::string_view adaptive_rule_name(AdaptiveRule rule);
 
+// The window each rule pools over unless told: 3x3 for the relative rule, whose thresholds
+// were measured with it; 9x9 for the least-squares rule, whose window only sets the
+// sequence's gain, which varies slowly across the screen (on anchor cornell 9x9 gives
+// 0.01-0.02 less error at equal samples than 3x3, and 17x17 no less than 9x9).
+int default_pool_radius(AdaptiveRule rule);
+
 struct AdaptiveSettings {
   double threshold = 0.01;
   uint32_t min_spp = 16;   // every pixel gets these before any stops; a multiple of 4
