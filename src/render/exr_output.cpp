@@ -72,7 +72,9 @@ uint32_t float_bits(double v) { return std::bit_cast<uint32_t>(float(v)); }
 // Written beside the target under a temporary name and renamed over it.
 void write_atomically(const std::string& path, Imf::Header& header, const ImageMetadata& metadata,
                       const Imf::FrameBuffer& frame) {
-  header.compression() = Imf::ZIP_COMPRESSION;
+  // PIZ (wavelet and Huffman) over ZIP: on a render's float state layers, which deflate
+  // hardly shrinks, it writes smaller files in less time.
+  header.compression() = Imf::PIZ_COMPRESSION;
   for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
   for (const auto& [name, value] : metadata.numbers) header.insert(name, Imf::DoubleAttribute(value));
   std::string temporary = path + ".partial";

@@ -27,20 +27,17 @@ struct Subtended {
 
 template <class Shape>
 std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
-  const glm::dvec3 a = glm::dvec3(t.p0) - glm::dvec3(from), b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
   // A light seen from far off falls below the lower bound, and a bound settles that without
   // the arctangent: every point of the triangle lies within the radius of its
   // corners' centroid, so none is nearer than the centroid's distance less that radius, and
   // the solid angle is at most the area over the square of that. (Margin for rounding.)
-  const glm::dvec3 centroid = (a + b + c) / 3.0;
-  const double radius2 = std::max({glm::dot(a - centroid, a - centroid), glm::dot(b - centroid, b - centroid),
-                                   glm::dot(c - centroid, c - centroid)});
-  const double distance = glm::length(centroid), radius = std::sqrt(radius2);
-  if (distance > radius) {
-    const double nearest = distance - radius;
-    const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
-    if (area < 0.99 * min_spherical_area * nearest * nearest) return std::nullopt;
+  const glm::dvec3 origin(from);
+  const double distance = glm::length(t.centroid - origin);
+  if (distance > t.radius) {
+    const double nearest = distance - t.radius;
+    if (t.area < 0.99 * min_spherical_area * nearest * nearest) return std::nullopt;
   }
+  const glm::dvec3 a = glm::dvec3(t.p0) - origin, b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
   const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   if (!(la > 0 && lb > 0 && lc > 0)) return std::nullopt;
   Subtended s{a / la, b / lb, c / lc, 0.0};
@@ -55,6 +52,14 @@ size_t find_interval(const double* begin, const double* end, double u) {
 }
 
 }  // namespace
+
+Lights::Shape::Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2)
+    : p0(p0), edge1(edge1), edge2(edge2), normal(glm::normalize(cross())), area(0.5f * glm::length(cross())) {
+  const glm::dvec3 a(p0), b = a + glm::dvec3(edge1), c = a + glm::dvec3(edge2);
+  centroid = (a + b + c) / 3.0;
+  radius = std::sqrt(std::max({glm::dot(a - centroid, a - centroid), glm::dot(b - centroid, b - centroid),
+                               glm::dot(c - centroid, c - centroid)}));
+}
 
 Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size()) {
   double total = 0;
@@ -75,7 +80,7 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
       glm::uvec3 tri = mesh.triangles[t];
       const glm::vec3 p0 = mesh.positions[tri.x];
       const Shape shape{p0, mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0};
-      const float area = shape.area();
+      const float area = shape.area;
       if (!(area > 0) || !(luminance > 0)) continue;
       index_of_[m][t] = int(triangles_.size());
       triangles_.push_back({m, t, shape});
@@ -117,7 +122,7 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
   const Mesh& mesh = scene_.meshes[e.mesh];
   const Material& material = scene_.materials[mesh.material];
   const Shape s = shape(e, time);
-  const glm::vec3 cross = s.cross(), normal = glm::normalize(cross);
+  const glm::vec3 cross = s.cross(), normal = s.normal;
   glm::vec3 position;
   glm::vec2 b(0.0f);
   float pdf;
@@ -139,7 +144,7 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
   } else {
     b = uniform_triangle(u);
     position = s.p0 + b.x * s.edge1 + b.y * s.edge2;
-    pdf = probability_[k] / (0.5f * glm::length(cross));
+    pdf = probability_[k] / s.area;
   }
   return {position, normal,
           surface_colour(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y, material.emission, material.emission_texture),
@@ -152,11 +157,11 @@ float Lights::pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::ve
   if (k < 0) return 0.0f;
   const Shape s = shape(triangles_[k], time);
   if (const auto seen = subtended(s, from)) {
-    const glm::dvec3 w = glm::dvec3(point) - glm::dvec3(from), n = glm::normalize(glm::dvec3(s.cross()));
+    const glm::dvec3 w = glm::dvec3(point) - glm::dvec3(from), n(s.normal);
     const double d2 = glm::dot(w, w);
     return float(probability_[k] / seen->area * std::abs(glm::dot(w, n)) / (d2 * std::sqrt(d2)));
   }
-  return probability_[k] / s.area();
+  return probability_[k] / s.area;
 }
 
 }  // namespace pmj

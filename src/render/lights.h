@@ -37,11 +37,16 @@ class Lights {
   float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
 
  private:
-  // A triangle as a corner and the edges from it.
+  // A triangle as a corner and the edges from it, with what sampling asks of it every time:
+  // its unit normal and area, and the sphere about its corners' centroid that holds it.
   struct Shape {
     glm::vec3 p0, edge1, edge2;
+    glm::vec3 normal;
+    float area;
+    glm::dvec3 centroid;
+    double radius;
+    Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2);
     glm::vec3 cross() const { return glm::cross(edge1, edge2); }
-    float area() const { return 0.5f * glm::length(cross()); }
   };
   struct Emitter {
     uint32_t mesh, triangle;

@@ -40,7 +40,7 @@ class RayTracer {
 // error in a point interpolated on it, and in Embree's intersection test against it.
 float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);
 
-// The origin for a ray leaving surface point p (on a face with geometric normal ng whose
+// The origin for a ray leaving surface point p (on a face with unit geometric normal ng whose
 // vertex_magnitude is `magnitude`) in direction d: pushed off along the normal, to d's side,
 // by an amount proportional to that magnitude, so that float rounding can never re-hit the
 // same face. Scaling by p's own coordinates would not do: a large triangle passing near
