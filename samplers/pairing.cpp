@@ -36,14 +36,25 @@ std::vector<int> stratum_bits(int m, int axes) {
 
 namespace {
 
-// The cell of a point, given its coordinates in the order of the axes and the bits of each.
+// The grid stratum_bits(m, Axes) gives: the cell of a point, from its coordinates in the
+// order of the axes. The search below asks it for cells tens of millions of times.
 template <size_t Axes>
-uint32_t cell(const std::array<uint32_t, Axes>& coordinates, const std::vector<int>& bits) {
-  uint32_t c = 0;
-  for (size_t a = 0; a < Axes; ++a)
-    if (bits[a]) c = c << bits[a] | coordinates[a] >> (32 - bits[a]);
-  return c;
-}
+class Grid {
+ public:
+  explicit Grid(int m) {
+    const std::vector<int> b = stratum_bits(m, int(Axes));
+    std::copy(b.begin(), b.end(), bits_.begin());
+  }
+  uint32_t cell(const std::array<uint32_t, Axes>& coordinates) const {
+    uint64_t c = 0;
+    // In 64 bits an axis with no bits shifts its coordinate out entirely.
+    for (size_t a = 0; a < Axes; ++a) c = c << bits_[a] | uint64_t(coordinates[a]) >> (32 - bits_[a]);
+    return uint32_t(c);
+  }
+
+ private:
+  std::array<int, Axes> bits_{};
+};
 
 // Reorders level [s, 2s) of `order` (indices into the sequence) by swaps that do not raise
 // the number of points sharing a cell of the grid `cell_of(i, j)` gives for pixel index i
@@ -96,19 +107,21 @@ StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
     // so that the three 4D orders differ: paired with each other they are as if shuffled.
     for (auto* order : orders)
       for (uint32_t k = s; k < 2 * s; ++k) std::swap((*order)[k], (*order)[s + rng.below(k - s + 1)]);
-    const auto bits3 = stratum_bits(m, 3), bits4 = stratum_bits(m, 4), bits5 = stratum_bits(m, 5);
+    const Grid<3> grid3(m);
+    const Grid<4> grid4(m);
+    const Grid<5> grid5(m);
     for (auto* order : {&lens_, &light_, &bsdf_})
       stratify_level(*order, s, m, [&](uint32_t i, uint32_t j) {
-        return cell<4>({p[i][0], p[j][0], p[i][1], p[j][1]}, bits4);
+        return grid4.cell({p[i][0], p[j][0], p[i][1], p[j][1]});
       }, rng);
     // Asking one time order to stratify both 3D and 5D left both short (3850 and 3978 of the
     // 4096 cells at the last level, against 4068 and about as many for one each).
     stratify_level(time_, s, m, [&](uint32_t i, uint32_t j) {
-      return cell<3>({p[i][0], p[j][0], p[i][1]}, bits3);
+      return grid3.cell({p[i][0], p[j][0], p[i][1]});
     }, rng);
     stratify_level(time_with_lens_, s, m, [&](uint32_t i, uint32_t j) {
       const uint32_t l = lens_[i];
-      return cell<5>({p[i][0], p[l][0], p[j][0], p[i][1], p[l][1]}, bits5);
+      return grid5.cell({p[i][0], p[l][0], p[j][0], p[i][1], p[l][1]});
     }, rng);
   }
 }
