@@ -27,16 +27,16 @@ struct Subtended {
 
 template <class Shape>
 std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
-  // A light seen from far off falls below the lower bound, and a bound settles that without
-  // the arctangent: every point of the triangle lies within the radius of its
-  // corners' centroid, so none is nearer than the centroid's distance less that radius, and
-  // the solid angle is at most the area over the square of that. (Margin for rounding.)
-  const glm::dvec3 origin(from);
-  const double distance = glm::length(t.centroid - origin);
-  if (distance > t.radius) {
-    const double nearest = distance - t.radius;
-    if (t.area < 0.99 * min_spherical_area * nearest * nearest) return std::nullopt;
-  }
+  // A light seen from far off, or nearly edge on, falls below the lower bound, and a bound
+  // settles that without the arctangent. The solid angle is the integral over the triangle
+  // of h / r^3, where h is the distance from `from` to the triangle's plane and r the
+  // distance to the point. Every point lies within the radius of the corners' centroid, so r
+  // is at least the centroid's distance less that radius, and at least h: the solid angle is
+  // at most area h / nearest^3. (Margin for rounding.)
+  const glm::dvec3 origin(from), to_centroid = t.centroid - origin;
+  const double h = std::abs(glm::dot(to_centroid, glm::dvec3(t.normal)));
+  const double nearest = std::max(glm::length(to_centroid) - t.radius, h);
+  if (nearest > 0 && t.area * h < 0.99 * min_spherical_area * nearest * nearest * nearest) return std::nullopt;
   const glm::dvec3 a = glm::dvec3(t.p0) - origin, b = a + glm::dvec3(t.edge1), c = a + glm::dvec3(t.edge2);
   const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   if (!(la > 0 && lb > 0 && lc > 0)) return std::nullopt;
