@@ -37,7 +37,8 @@ std::vector<int> stratum_bits(int m, int axes) {
 namespace {
 
 // The grid stratum_bits(m, Axes) gives: the cell of a point, from its coordinates in the
-// order of the axes. The search below asks it for cells tens of millions of times.
+// order of the axes. A cell is the concatenation of the coordinates' leading bits, so a
+// coordinate left at zero adds none.
 template <size_t Axes>
 class Grid {
  public:
@@ -56,13 +57,29 @@ class Grid {
   std::array<int, Axes> bits_{};
 };
 
+// The cells of a level's points: pixel index i paired with order index j lies in cell
+// fixed[i] | partner[j], the pixel's own fields (with any partner that stays put) and the
+// reordered partner's, each tabulated once per level. The search below asks for cells tens
+// of millions of times.
+struct LevelCells {
+  std::vector<uint32_t> fixed, partner;
+  uint32_t operator()(uint32_t i, uint32_t j) const { return fixed[i] | partner[j]; }
+};
+
+// `fixed(i)` and `partner(j)`: the grid's coordinates with the other side's left at zero.
+template <size_t Axes, class Fixed, class Partner>
+LevelCells level_cells(const Grid<Axes>& grid, uint32_t end, Fixed fixed, Partner partner) {
+  LevelCells cells{std::vector<uint32_t>(end), std::vector<uint32_t>(end)};
+  for (uint32_t i = 0; i < end; ++i) cells.fixed[i] = grid.cell(fixed(i)), cells.partner[i] = grid.cell(partner(i));
+  return cells;
+}
+
 // Reorders level [s, 2s) of `order` (indices into the sequence) by swaps that do not raise
 // the number of points sharing a cell of the grid `cell_of(i, j)` gives for pixel index i
 // paired with order index j; stops when no cell is shared. One side of each swap is a point
 // in a shared cell, found by rejection: near the end, when few cells are shared, two random
 // points would almost never touch one (the search then took 1.5 s for its five orders).
-template <class CellOf>
-void stratify_level(std::vector<uint32_t>& order, uint32_t s, int m, CellOf cell_of, SplitMix64& rng) {
+void stratify_level(std::vector<uint32_t>& order, uint32_t s, int m, const LevelCells& cell_of, SplitMix64& rng) {
   std::vector<uint16_t> count(size_t(1) << m, 0);
   int64_t collisions = 0;
   auto add = [&](uint32_t i, uint32_t j) { collisions += count[cell_of(i, j)]++ > 0; };
@@ -110,19 +127,27 @@ StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
     const Grid<3> grid3(m);
     const Grid<4> grid4(m);
     const Grid<5> grid5(m);
-    for (auto* order : {&lens_, &light_, &bsdf_})
-      stratify_level(*order, s, m, [&](uint32_t i, uint32_t j) {
-        return grid4.cell({p[i][0], p[j][0], p[i][1], p[j][1]});
-      }, rng);
+    const LevelCells cells4 = level_cells(
+        grid4, 2 * s, [&](uint32_t i) { return std::array{p[i][0], 0u, p[i][1], 0u}; },
+        [&](uint32_t j) { return std::array{0u, p[j][0], 0u, p[j][1]}; });
+    for (auto* order : {&lens_, &light_, &bsdf_}) stratify_level(*order, s, m, cells4, rng);
     // Asking one time order to stratify both 3D and 5D left both short (3850 and 3978 of the
     // 4096 cells at the last level, against 4068 and about as many for one each).
-    stratify_level(time_, s, m, [&](uint32_t i, uint32_t j) {
-      return grid3.cell({p[i][0], p[j][0], p[i][1]});
-    }, rng);
-    stratify_level(time_with_lens_, s, m, [&](uint32_t i, uint32_t j) {
-      const uint32_t l = lens_[i];
-      return grid5.cell({p[i][0], p[l][0], p[j][0], p[i][1], p[l][1]});
-    }, rng);
+    stratify_level(time_, s, m,
+                   level_cells(
+                       grid3, 2 * s, [&](uint32_t i) { return std::array{p[i][0], 0u, p[i][1]}; },
+                       [&](uint32_t j) { return std::array{0u, p[j][0], 0u}; }),
+                   rng);
+    // The lens order of this level is final by now.
+    stratify_level(time_with_lens_, s, m,
+                   level_cells(
+                       grid5, 2 * s,
+                       [&](uint32_t i) {
+                         const uint32_t l = lens_[i];
+                         return std::array{p[i][0], p[l][0], 0u, p[i][1], p[l][1]};
+                       },
+                       [&](uint32_t j) { return std::array{0u, 0u, p[j][0], 0u, 0u}; }),
+                   rng);
   }
 }
 

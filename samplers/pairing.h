@@ -36,7 +36,7 @@ std::string_view pairing_name(Pairing pairing);
 // between the patterns.
 std::vector<int> stratum_bits(int m, int axes);
 
-// The orders for one digital sequence, computed once per process (about 0.15 s).
+// The orders for one digital sequence, computed once per process (about 0.08 s).
 class StratifiedOrders {
  public:
   static constexpr int log2_size = 12;
