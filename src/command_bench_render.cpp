@@ -369,6 +369,123 @@ BareFigures measure_bare(const SceneView& view, const BenchSettings& s) {
   return f;
 }
 
+// ---- the bare tracer as a wavefront ----
+
+// The bare tracer's paths advanced a batch at a time, segment by segment: every closest-hit
+// ray of a segment is traced before any hit is shaded, and every shadow ray after. What
+// batching alone, and 8-wide packets on top of it, would buy a renderer whose shading stayed
+// scalar.
+constexpr int wave_batch = 4096;
+
+template <bool Packets>
+void trace_closest(const RayTracer& tracer, const std::vector<Ray>& rays, std::vector<Hit>& hits,
+                   std::vector<char>& found) {
+  hits.resize(rays.size());
+  found.resize(rays.size());
+  if constexpr (!Packets) {
+    for (size_t k = 0; k < rays.size(); ++k) found[k] = tracer.intersect(rays[k].origin, rays[k].direction, hits[k]);
+  } else {
+    for (size_t first = 0; first < rays.size(); first += 8) {
+      alignas(32) RTCRayHit8 packet;
+      alignas(32) int valid[8];
+      fill_packet(rays, first, packet.ray, valid);
+      for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      RTCIntersectContext context = incoherent_context();
+      rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
+      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) {
+        found[first + k] = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        hits[first + k] = {packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k], packet.hit.u[k],
+                           packet.hit.v[k]};
+      }
+    }
+  }
+}
+
+template <bool Packets>
+void trace_shadows(const RayTracer& tracer, const std::vector<ShadowRay>& rays, std::vector<char>& blocked) {
+  blocked.resize(rays.size());
+  if constexpr (!Packets) {
+    for (size_t k = 0; k < rays.size(); ++k) blocked[k] = tracer.occluded(rays[k].origin, rays[k].direction, rays[k].t_max);
+  } else {
+    for (size_t first = 0; first < rays.size(); first += 8) {
+      alignas(32) RTCRay8 packet;
+      alignas(32) int valid[8];
+      fill_packet(rays, first, packet, valid);
+      RTCIntersectContext context = incoherent_context();
+      rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
+      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) blocked[first + k] = packet.tfar[k] < 0.0f;
+    }
+  }
+}
+
+struct WaveFigures {
+  double rate;      // paths per second
+  glm::dvec3 mean;  // radiance per path
+};
+
+// The pixels of the image in batches of wave_batch, each path with a stream of its own.
+template <bool Packets>
+WaveFigures measure_wave(const SceneView& view, const BenchSettings& s) {
+  constexpr float inv_pi = std::numbers::inv_pi_v<float>;
+  const float aspect = float(s.width) / float(s.height);
+  const int pixels = s.width * s.height;
+  std::vector<SplitMix64> rng;
+  std::vector<glm::vec3> throughput, radiance;
+  std::vector<Ray> rays, next_rays;
+  std::vector<int> path, next_path;  // the batch's path each ray belongs to
+  std::vector<Hit> hits;
+  std::vector<char> found, blocked;
+  std::vector<ShadowRay> shadows;
+  std::vector<std::pair<int, glm::vec3>> unoccluded;  // what each shadow ray adds to which path
+  glm::dvec3 total(0.0);
+  uint64_t seed = 0, paths = 0;
+  const double rate = best_rate(s.seconds, double(pixels), [&] {
+    ++seed;
+    for (int start = 0; start < pixels; start += wave_batch) {
+      const int count = std::min(wave_batch, pixels - start);
+      rng.clear(), rays.clear(), path.clear();
+      throughput.assign(size_t(count), glm::vec3(1.0f));
+      radiance.assign(size_t(count), glm::vec3(0.0f));
+      for (int k = 0; k < count; ++k) {
+        const int pixel = start + k;
+        rng.emplace_back(mix64(seed) ^ uint64_t(pixel));
+        const Point2 jitter = uniform_point(rng.back());
+        CameraRay r = camera_ray(view.scene.camera, aspect, (float(pixel % s.width) + jitter.x) / float(s.width),
+                                 (float(pixel / s.width) + jitter.y) / float(s.height), {0.5f, 0.5f});
+        rays.push_back({r.origin, r.direction});
+        path.push_back(k);
+      }
+      for (int segment = 1; !rays.empty(); ++segment) {
+        trace_closest<Packets>(view.tracer, rays, hits, found);
+        shadows.clear(), unoccluded.clear(), next_rays.clear(), next_path.clear();
+        for (size_t r = 0; r < rays.size(); ++r) {
+          if (!found[r]) continue;
+          const int k = path[r];
+          const SurfacePoint sp = surface_point(view.scene, hits[r], rays[r].direction);
+          if (segment == 1 && sp.front) radiance[k] += sp.material->emission;
+          if (sp.material->albedo == glm::vec3(0.0f)) continue;
+          const LightSample light = random_light_point(view.lights, sp.p, rng[k]);
+          if (auto shadow = shadow_ray(sp, light)) {
+            shadows.push_back(*shadow);
+            unoccluded.emplace_back(k, throughput[k] * sp.material->albedo * inv_pi * shadow->weight * light.radiance);
+          }
+          if (segment + 1 == path_segments) continue;
+          next_rays.push_back(cosine_bounce(sp, rng[k]));
+          next_path.push_back(k);
+          throughput[k] *= sp.material->albedo;
+        }
+        trace_shadows<Packets>(view.tracer, shadows, blocked);
+        for (size_t r = 0; r < shadows.size(); ++r)
+          if (!blocked[r]) radiance[unoccluded[r].first] += unoccluded[r].second;
+        std::swap(rays, next_rays), std::swap(path, next_path);
+      }
+      for (const glm::vec3& l : radiance) total += glm::dvec3(l);
+      paths += uint64_t(count);
+    }
+  });
+  return {rate, total / double(paths)};
+}
+
 // ---- the share of render time spent drawing samples ----
 
 // The dimensions each sample draws, in order, each sample's list closed by end_of_sample.
@@ -446,8 +563,8 @@ void print_mean(const char* name, glm::dvec3 mean) {
 }
 
 void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigures& bare,
-                  const RendererFigures& pmj02, const RendererFigures& random,
-                  const std::vector<SamplingFigures>& sampling) {
+                  const WaveFigures& wave_single, const WaveFigures& wave_packets, const RendererFigures& pmj02,
+                  const RendererFigures& random, const std::vector<SamplingFigures>& sampling) {
   std::printf("\nraw Embree rays, 1 thread                       Mrays/s\n");
   std::printf("  %-44s %7.2f\n", "coherent primary (pixel centres, scanlines)", 1e-6 * rays.primary);
   std::printf("  %-44s %7.2f\n", "incoherent (cosine about the normal)", 1e-6 * rays.incoherent);
@@ -460,6 +577,12 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   std::printf("\n%d-segment paths, 1 thread, ratio: over the bare tracer\n", path_segments);
   std::printf("  %-30s %9s %6s\n", "", "Mpaths/s", "ratio");
   std::printf("  %-30s %9.3f %6.3f\n", "bare tracer (SplitMix64)", 1e-6 * bare.rate, 1.0);
+  std::printf("  %-30s %9.3f %6.3f\n", "bare, wavefront, single rays", 1e-6 * wave_single.rate,
+              wave_single.rate / bare.rate);
+  std::printf("  %-30s %9.3f %6.3f\n", "bare, wavefront, 8-wide packets", 1e-6 * wave_packets.rate,
+              wave_packets.rate / bare.rate);
+  std::printf("  (the wavefront: batches of %d paths, each segment's rays traced before any is shaded)\n",
+              wave_batch);
   std::printf("  %-30s %9.3f %6.3f\n", "renderer, pmj02", 1e-6 * pmj02.single, pmj02.single / bare.rate);
   std::printf("  %-30s %9.3f %6.3f\n", "renderer, random", 1e-6 * random.single, random.single / bare.rate);
 
@@ -495,9 +618,11 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
     std::printf("  %-12s %12.3f %14.2f %10.1f %7.1f%%\n", f.sequence.c_str(), 1e-6 * f.render_rate,
                 f.draws_per_sample, 1e9 / (f.draw_rate * f.draws_per_sample), 100.0 * f.render_rate / f.draw_rate);
 
-  std::printf("\nimage mean, RGB (a check that all three solve the same problem; the bare\n"
-              "tracer ignores shading normals)\n");
+  std::printf("\nimage mean, RGB (a check that all of them solve the same problem; the bare\n"
+              "tracers ignore shading normals)\n");
   print_mean("bare tracer", t.radiance / double(t.paths));
+  print_mean("bare, wavefront, single rays", wave_single.mean);
+  print_mean("bare, wavefront, packets", wave_packets.mean);
   print_mean("renderer, pmj02", pmj02.mean);
   print_mean("renderer, random", random.mean);
 }
@@ -531,8 +656,9 @@ void run_bench_render(const BenchRenderOptions& o) {
   set_render_float_modes();  // render_pass sets them in its own workers
   RayFigures rays = measure_rays(view, s);
   BareFigures bare = measure_bare(view, s);
+  const WaveFigures wave_single = measure_wave<false>(view, s), wave_packets = measure_wave<true>(view, s);
 
-  print_report(s, rays, bare, pmj02, random, sampling);
+  print_report(s, rays, bare, wave_single, wave_packets, pmj02, random, sampling);
   std::printf("\npeak resident memory after rendering %dx%d: %.1f MiB (%.1f MiB before loading the scene)\n",
               width, height, render_mib, start_mib);
   std::printf("load average at the end: %.2f\n", load_average());
