@@ -208,23 +208,6 @@ std::vector<ShadowRay> light_rays(const Lights& lights, const std::vector<Surfac
   return rays;
 }
 
-double closest_hit_rate(const RayTracer& tracer, const std::vector<Ray>& rays, double seconds) {
-  return best_rate(seconds, double(rays.size()), [&] {
-    uint64_t hits = 0;
-    Hit hit;
-    for (const Ray& r : rays) hits += tracer.intersect(r.origin, r.direction, hit);
-    sink = hits;
-  });
-}
-
-double occlusion_rate(const RayTracer& tracer, const std::vector<ShadowRay>& rays, double seconds) {
-  return best_rate(seconds, double(rays.size()), [&] {
-    uint64_t blocked = 0;
-    for (const ShadowRay& r : rays) blocked += tracer.occluded(r.origin, r.direction, r.t_max);
-    sink = blocked;
-  });
-}
-
 // The same rays eight at a time through Embree's packet API (rtcIntersect8 / rtcOccluded8),
 // with every lane valid but those past the end.
 template <class R>
@@ -250,9 +233,16 @@ RTCIntersectContext incoherent_context() {
   return context;
 }
 
-double closest_hit_packet_rate(const RayTracer& tracer, const std::vector<Ray>& rays, double seconds) {
-  return best_rate(seconds, double(rays.size()), [&] {
-    uint64_t hits = 0;
+// The closest hits of a set of rays, or whether each shadow ray is blocked: one ray at a time
+// through RayTracer, or eight at a time through the packet API.
+template <bool Packets>
+void trace_closest(const RayTracer& tracer, const std::vector<Ray>& rays, std::vector<Hit>& hits,
+                   std::vector<char>& found) {
+  hits.resize(rays.size());
+  found.resize(rays.size());
+  if constexpr (!Packets) {
+    for (size_t k = 0; k < rays.size(); ++k) found[k] = tracer.intersect(rays[k].origin, rays[k].direction, hits[k]);
+  } else {
     for (size_t first = 0; first < rays.size(); first += 8) {
       alignas(32) RTCRayHit8 packet;
       alignas(32) int valid[8];
@@ -260,24 +250,49 @@ double closest_hit_packet_rate(const RayTracer& tracer, const std::vector<Ray>& 
       for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       RTCIntersectContext context = incoherent_context();
       rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
-      for (int k = 0; k < 8; ++k) hits += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) {
+        found[first + k] = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        hits[first + k] = {packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k], packet.hit.u[k],
+                           packet.hit.v[k]};
+      }
     }
-    sink = hits;
-  });
+  }
 }
 
-double occlusion_packet_rate(const RayTracer& tracer, const std::vector<ShadowRay>& rays, double seconds) {
-  return best_rate(seconds, double(rays.size()), [&] {
-    uint64_t blocked = 0;
+template <bool Packets>
+void trace_shadows(const RayTracer& tracer, const std::vector<ShadowRay>& rays, std::vector<char>& blocked) {
+  blocked.resize(rays.size());
+  if constexpr (!Packets) {
+    for (size_t k = 0; k < rays.size(); ++k) blocked[k] = tracer.occluded(rays[k].origin, rays[k].direction, rays[k].t_max);
+  } else {
     for (size_t first = 0; first < rays.size(); first += 8) {
       alignas(32) RTCRay8 packet;
       alignas(32) int valid[8];
       fill_packet(rays, first, packet, valid);
       RTCIntersectContext context = incoherent_context();
       rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
-      for (int k = 0; k < 8; ++k) blocked += valid[k] && packet.tfar[k] < 0.0f;
+      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) blocked[first + k] = packet.tfar[k] < 0.0f;
     }
-    sink = blocked;
+  }
+}
+
+// Rays per second of one pass over `rays`, one at a time or eight at a time.
+template <bool Packets>
+double closest_hit_rate(const RayTracer& tracer, const std::vector<Ray>& rays, double seconds) {
+  std::vector<Hit> hits;
+  std::vector<char> found;
+  return best_rate(seconds, double(rays.size()), [&] {
+    trace_closest<Packets>(tracer, rays, hits, found);
+    sink = std::count(found.begin(), found.end(), 1);
+  });
+}
+
+template <bool Packets>
+double occlusion_rate(const RayTracer& tracer, const std::vector<ShadowRay>& rays, double seconds) {
+  std::vector<char> blocked;
+  return best_rate(seconds, double(rays.size()), [&] {
+    trace_shadows<Packets>(tracer, rays, blocked);
+    sink = std::count(blocked.begin(), blocked.end(), 1);
   });
 }
 
@@ -294,18 +309,18 @@ RayFigures measure_rays(const SceneView& view, const BenchSettings& s) {
   {
     std::vector<Ray> primary = primary_rays(view.scene.camera, s.width, s.height);
     hits = first_hits(view, primary);
-    f.primary = closest_hit_rate(view.tracer, primary, s.seconds);
-    f.primary_packets = closest_hit_packet_rate(view.tracer, primary, s.seconds);
+    f.primary = closest_hit_rate<false>(view.tracer, primary, s.seconds);
+    f.primary_packets = closest_hit_rate<true>(view.tracer, primary, s.seconds);
   }
   if (hits.empty()) throw std::runtime_error("bench-render: the camera sees no geometry");
   f.hits = hits.size();
   SplitMix64 rng(1);
   const std::vector<Ray> diffuse = diffuse_rays(hits, rng);
-  f.incoherent = closest_hit_rate(view.tracer, diffuse, s.seconds);
-  f.incoherent_packets = closest_hit_packet_rate(view.tracer, diffuse, s.seconds);
+  f.incoherent = closest_hit_rate<false>(view.tracer, diffuse, s.seconds);
+  f.incoherent_packets = closest_hit_rate<true>(view.tracer, diffuse, s.seconds);
   const std::vector<ShadowRay> shadow = light_rays(view.lights, hits, rng);
-  f.shadow = occlusion_rate(view.tracer, shadow, s.seconds);
-  f.shadow_packets = occlusion_packet_rate(view.tracer, shadow, s.seconds);
+  f.shadow = occlusion_rate<false>(view.tracer, shadow, s.seconds);
+  f.shadow_packets = occlusion_rate<true>(view.tracer, shadow, s.seconds);
   return f;
 }
 
@@ -376,47 +391,6 @@ BareFigures measure_bare(const SceneView& view, const BenchSettings& s) {
 // batching alone, and 8-wide packets on top of it, would buy a renderer whose shading stayed
 // scalar.
 constexpr int wave_batch = 4096;
-
-template <bool Packets>
-void trace_closest(const RayTracer& tracer, const std::vector<Ray>& rays, std::vector<Hit>& hits,
-                   std::vector<char>& found) {
-  hits.resize(rays.size());
-  found.resize(rays.size());
-  if constexpr (!Packets) {
-    for (size_t k = 0; k < rays.size(); ++k) found[k] = tracer.intersect(rays[k].origin, rays[k].direction, hits[k]);
-  } else {
-    for (size_t first = 0; first < rays.size(); first += 8) {
-      alignas(32) RTCRayHit8 packet;
-      alignas(32) int valid[8];
-      fill_packet(rays, first, packet.ray, valid);
-      for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      RTCIntersectContext context = incoherent_context();
-      rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
-      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) {
-        found[first + k] = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
-        hits[first + k] = {packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k], packet.hit.u[k],
-                           packet.hit.v[k]};
-      }
-    }
-  }
-}
-
-template <bool Packets>
-void trace_shadows(const RayTracer& tracer, const std::vector<ShadowRay>& rays, std::vector<char>& blocked) {
-  blocked.resize(rays.size());
-  if constexpr (!Packets) {
-    for (size_t k = 0; k < rays.size(); ++k) blocked[k] = tracer.occluded(rays[k].origin, rays[k].direction, rays[k].t_max);
-  } else {
-    for (size_t first = 0; first < rays.size(); first += 8) {
-      alignas(32) RTCRay8 packet;
-      alignas(32) int valid[8];
-      fill_packet(rays, first, packet, valid);
-      RTCIntersectContext context = incoherent_context();
-      rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
-      for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) blocked[first + k] = packet.tfar[k] < 0.0f;
-    }
-  }
-}
 
 struct WaveFigures {
   double rate;      // paths per second
