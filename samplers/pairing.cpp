@@ -1,10 +1,12 @@
 #include "pairing.h"
 
-#include <algorithm>
 #include <array>
 #include <bit>
 #include <memory>
 #include <mutex>
+#include <span>
+#include <stdexcept>
+#include <string>
 
 #include "hash.h"
 
@@ -34,121 +36,91 @@ std::vector<int> stratum_bits(int m, int axes) {
   return bits;
 }
 
-namespace {
-
-// The grid stratum_bits(m, Axes) gives: the cell of a point, from its coordinates in the
-// order of the axes. A cell is the concatenation of the coordinates' leading bits, so a
-// coordinate left at zero adds none.
-template <size_t Axes>
-class Grid {
- public:
-  explicit Grid(int m) {
-    const std::vector<int> b = stratum_bits(m, int(Axes));
-    std::copy(b.begin(), b.end(), bits_.begin());
-  }
-  uint32_t cell(const std::array<uint32_t, Axes>& coordinates) const {
-    uint64_t c = 0;
-    // In 64 bits an axis with no bits shifts its coordinate out entirely.
-    for (size_t a = 0; a < Axes; ++a) c = c << bits_[a] | uint64_t(coordinates[a]) >> (32 - bits_[a]);
-    return uint32_t(c);
-  }
-
- private:
-  std::array<int, Axes> bits_{};
-};
-
-// The cells of a level's points: pixel index i paired with order index j lies in cell
-// fixed[i] | partner[j], the pixel's own fields (with any partner that stays put) and the
-// reordered partner's, each tabulated once per level. The search below asks for cells tens
-// of millions of times.
-struct LevelCells {
-  std::vector<uint32_t> fixed, partner;
-  uint32_t operator()(uint32_t i, uint32_t j) const { return fixed[i] | partner[j]; }
-};
-
-// `fixed(i)` and `partner(j)`: the grid's coordinates with the other side's left at zero.
-template <size_t Axes, class Fixed, class Partner>
-LevelCells level_cells(const Grid<Axes>& grid, uint32_t end, Fixed fixed, Partner partner) {
-  LevelCells cells{std::vector<uint32_t>(end), std::vector<uint32_t>(end)};
-  for (uint32_t i = 0; i < end; ++i) cells.fixed[i] = grid.cell(fixed(i)), cells.partner[i] = grid.cell(partner(i));
-  return cells;
+IndexMap::IndexMap() {
+  std::array<uint32_t, 32> identity;
+  for (int k = 0; k < 32; ++k) identity[size_t(k)] = 1u << k;
+  *this = IndexMap(identity);
 }
 
-// Reorders level [s, 2s) of `order` (indices into the sequence) by swaps that do not raise
-// the number of points sharing a cell of the grid `cell_of(i, j)` gives for pixel index i
-// paired with order index j; stops when no cell is shared. One side of each swap is a point
-// in a shared cell, found by rejection: near the end, when few cells are shared, two random
-// points would almost never touch one (the search then took 1.5 s for its five orders).
-void stratify_level(std::vector<uint32_t>& order, uint32_t s, int m, const LevelCells& cell_of, SplitMix64& rng) {
-  std::vector<uint16_t> count(size_t(1) << m, 0);
-  int64_t collisions = 0;
-  auto add = [&](uint32_t i, uint32_t j) { collisions += count[cell_of(i, j)]++ > 0; };
-  auto remove = [&](uint32_t i, uint32_t j) { collisions -= --count[cell_of(i, j)] > 0; };
-  for (uint32_t i = 0; i < 2 * s; ++i) add(i, order[i]);
-  const uint64_t budget = 2048ull * s;
-  for (uint64_t step = 0; step < budget && collisions > 0; ++step) {
-    // A shared cell holds a point of this level: the points below it fill a coarser grid
-    // that this one refines.
-    uint32_t a;
-    do a = s + rng.below(s);
-    while (count[cell_of(a, order[a])] < 2);
-    const uint32_t b = s + rng.below(s);
-    if (a == b) continue;
-    const int64_t before = collisions;
-    remove(a, order[a]), remove(b, order[b]);
-    add(a, order[b]), add(b, order[a]);
-    if (collisions <= before) {
-      std::swap(order[a], order[b]);
-    } else {
-      remove(a, order[b]), remove(b, order[a]);
-      add(a, order[a]), add(b, order[b]);
-    }
+IndexMap::IndexMap(const std::array<uint32_t, 32>& columns) {
+  for (int byte = 0; byte < 4; ++byte)
+    for (uint32_t v = 0; v < 256; ++v)
+      for (int bit = 0; bit < 8; ++bit)
+        if (v >> bit & 1) bytes_[size_t(256 * byte) + v] ^= columns[size_t(8 * byte + bit)];
+}
+
+namespace {
+
+// A coordinate of a pattern's points as a linear function of the index: column k is the
+// coordinate of index 1 << k, its leading bit the first binary digit.
+using Axis = std::array<uint32_t, 32>;
+
+// Over GF(2).
+bool independent(std::span<const uint32_t> vectors) {
+  std::array<uint32_t, 32> basis{};  // basis[b]: a vector whose highest bit is b
+  for (uint32_t v : vectors) {
+    while (v && basis[size_t(31 - std::countl_zero(v))]) v ^= basis[size_t(31 - std::countl_zero(v))];
+    if (!v) return false;
+    basis[size_t(31 - std::countl_zero(v))] = v;
   }
+  return true;
+}
+
+// Whether the points of indices below 2^c lie in distinct cells of the grid stratum_bits(m)
+// gives over `axes` (c <= m). A point's cell is its coordinates' leading bits, a linear
+// function of its index, so they do when the cells of the index bits below c are independent.
+bool distinct_cells(std::span<const Axis* const> axes, int m, int c) {
+  const std::vector<int> bits = stratum_bits(m, int(axes.size()));
+  std::array<uint32_t, 32> cells{};
+  for (int k = 0; k < c; ++k)
+    for (size_t a = 0; a < axes.size(); ++a)
+      if (bits[a] > 0) cells[size_t(k)] = cells[size_t(k)] << bits[a] | (*axes[a])[size_t(k)] >> (32 - bits[a]);
+  return independent(std::span(cells).first(size_t(c)));
+}
+
+// The coordinates of a pattern read through a map.
+struct Partner {
+  Axis x{}, y{};
+};
+
+// The map whose partner fills `grid` (axes that may point into `partner`) at every power of
+// two. Column m is the first of random candidates (bit m, random bits below) under which the
+// prefix of 2^(m+1) fills its grid and the first m+1 columns stay independent on the next
+// prefix's grid, without which no later column could fill that one.
+IndexMap stratifying_map(const DigitalMatrices& matrices, std::span<const Axis* const> grid, Partner& partner,
+                         uint64_t seed) {
+  SplitMix64 rng(seed);
+  std::array<uint32_t, 32> columns{};
+  for (int m = 0; m < 32; ++m) {
+    bool found = false;
+    for (int attempt = 0; attempt < 1024 && !found; ++attempt) {
+      columns[size_t(m)] = 1u << m | (rng.next_u32() & ((1u << m) - 1));
+      const std::array<uint32_t, 2> p = matrices.point(columns[size_t(m)]);
+      partner.x[size_t(m)] = p[0], partner.y[size_t(m)] = p[1];
+      found = distinct_cells(grid, m + 1, m + 1) && (m == 31 || distinct_cells(grid, m + 2, m + 1));
+    }
+    if (!found) throw std::logic_error("StratifiedOrders: no map stratifies 2^" + std::to_string(m + 1) + " points");
+  }
+  return IndexMap(columns);
 }
 
 }  // namespace
 
 StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
-  constexpr uint32_t size = 1u << log2_size;
-  std::vector<std::array<uint32_t, 2>> p(size);
-  for (uint32_t i = 0; i < size; ++i) p[i] = matrices.point(i);
-  const std::array<std::vector<uint32_t>*, 5> orders = {&lens_, &light_, &bsdf_, &time_, &time_with_lens_};
-  for (auto* order : orders) {
-    order->resize(size);
-    for (uint32_t i = 0; i < size; ++i) (*order)[i] = i;
+  Partner pixel;
+  for (int k = 0; k < 32; ++k) {
+    const std::array<uint32_t, 2> p = matrices.point(1u << k);
+    pixel.x[size_t(k)] = p[0], pixel.y[size_t(k)] = p[1];
   }
-  SplitMix64 rng(0x5eed);
-  for (uint32_t s = 1; s < size; s *= 2) {
-    const int m = std::countr_zero(s) + 1;
-    // A random start within the level, so that the search is not biased to the identity, and
-    // so that the three 4D orders differ: paired with each other they are as if shuffled.
-    for (auto* order : orders)
-      for (uint32_t k = s; k < 2 * s; ++k) std::swap((*order)[k], (*order)[s + rng.below(k - s + 1)]);
-    const Grid<3> grid3(m);
-    const Grid<4> grid4(m);
-    const Grid<5> grid5(m);
-    const LevelCells cells4 = level_cells(
-        grid4, 2 * s, [&](uint32_t i) { return std::array{p[i][0], 0u, p[i][1], 0u}; },
-        [&](uint32_t j) { return std::array{0u, p[j][0], 0u, p[j][1]}; });
-    for (auto* order : {&lens_, &light_, &bsdf_}) stratify_level(*order, s, m, cells4, rng);
-    // Asking one time order to stratify both 3D and 5D left both short (3850 and 3978 of the
-    // 4096 cells at the last level, against 4068 and about as many for one each).
-    stratify_level(time_, s, m,
-                   level_cells(
-                       grid3, 2 * s, [&](uint32_t i) { return std::array{p[i][0], 0u, p[i][1]}; },
-                       [&](uint32_t j) { return std::array{0u, p[j][0], 0u}; }),
-                   rng);
-    // The lens order of this level is final by now.
-    stratify_level(time_with_lens_, s, m,
-                   level_cells(
-                       grid5, 2 * s,
-                       [&](uint32_t i) {
-                         const uint32_t l = lens_[i];
-                         return std::array{p[i][0], p[l][0], 0u, p[i][1], p[l][1]};
-                       },
-                       [&](uint32_t j) { return std::array{0u, 0u, p[j][0], 0u, 0u}; }),
-                   rng);
-  }
+  // Distinct seeds give distinct maps, so that lens, light and BSDF, paired with each other,
+  // are not tied together.
+  Partner lens, light, bsdf, time, time_with_lens;
+  lens_ = stratifying_map(matrices, std::array<const Axis*, 4>{&pixel.x, &lens.x, &pixel.y, &lens.y}, lens, 1);
+  light_ = stratifying_map(matrices, std::array<const Axis*, 4>{&pixel.x, &light.x, &pixel.y, &light.y}, light, 2);
+  bsdf_ = stratifying_map(matrices, std::array<const Axis*, 4>{&pixel.x, &bsdf.x, &pixel.y, &bsdf.y}, bsdf, 3);
+  time_ = stratifying_map(matrices, std::array<const Axis*, 3>{&pixel.x, &time.x, &pixel.y}, time, 4);
+  time_with_lens_ = stratifying_map(
+      matrices, std::array<const Axis*, 5>{&pixel.x, &lens.x, &time_with_lens.x, &pixel.y, &lens.y}, time_with_lens, 5);
 }
 
 const StratifiedOrders& StratifiedOrders::get(const DigitalMatrices& matrices) {

@@ -5,16 +5,18 @@
 //   naive       the pixel, lens and time read their points in the sequence's own order. For a
 //               digital sequence that pairs scrambles of the same points, which correlates them.
 //   shuffled    each pattern shuffles its own order (Cook's decorrelation).
-//   stratified  the pixel reads the points in order and the others read them in fixed orders
-//               chosen so that every power-of-two prefix is stratified in 4D, 3D and 5D (the
-//               seed's "swap pairs until stratified"). The orders only reorder points within
-//               each level [2^k, 2^(k+1)), so each pattern's power-of-two prefixes keep their
-//               points, and an Owen scramble or digit xor of each coordinate keeps the strata.
-//               The light and BSDF orders are the pixel's partners only when the pixel is drawn.
+//   stratified  the pixel reads the points in order and the others read them through fixed
+//               index maps chosen so that every power-of-two prefix is stratified in 4D, 3D
+//               and 5D. Each map is linear over GF(2) and sends every aligned block of 2^k
+//               indices onto an aligned block, so each pattern's power-of-two prefixes keep
+//               their points, any aligned block is stratified as a prefix of its size is, and
+//               an Owen scramble or digit xor of each coordinate keeps the strata. The light
+//               and BSDF maps are the pixel's partners only when the pixel is drawn.
 //
 // Patterns not named here (later bounces) are always shuffled.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -36,36 +38,46 @@ std::string_view pairing_name(Pairing pairing);
 // between the patterns.
 std::vector<int> stratum_bits(int m, int axes);
 
-// The orders for one digital sequence, computed once per process (about 0.08 s).
+// An invertible linear map of 32-bit sample indices over GF(2) in which bit k of the image is
+// bit k of the index plus a combination of the bits above it: aligned blocks of 2^k indices
+// go to aligned blocks of 2^k.
+class IndexMap {
+ public:
+  IndexMap();  // the identity
+  // columns[k]: the image of index 1 << k; bit k set, none above it.
+  explicit IndexMap(const std::array<uint32_t, 32>& columns);
+  uint32_t operator()(uint32_t i) const {
+    return bytes_[i & 0xff] ^ bytes_[256 + ((i >> 8) & 0xff)] ^ bytes_[512 + ((i >> 16) & 0xff)] ^
+           bytes_[768 + (i >> 24)];
+  }
+
+ private:
+  std::array<uint32_t, 4 * 256> bytes_{};
+};
+
+// The maps for one digital sequence, computed once per process (in well under a millisecond).
+// Pixel index i pairs with point map(i) of the partner's pattern: the pairs form a digital
+// net whose matrices are the pattern's and the pattern's times the map's, and the map's
+// columns are chosen one at a time, lowest first, so that each prefix of 2^m points has full
+// rank on its grid (one point per cell); column m decides only the prefixes from 2^(m+1) on.
+// That holds at every power of two up to 2^32, and every aligned block is a digital shift of
+// a prefix, so a render that stops between powers of two holds whole stratified blocks.
 class StratifiedOrders {
  public:
-  static constexpr int log2_size = 12;
-
   static const StratifiedOrders& get(const DigitalMatrices& matrices);
 
-  // Past the table, each aligned block of 4096 reads the same order: the block is a digital
-  // shift of the first, which moves all three patterns' strata alike, so each block is
-  // stratified on its own; but the shift maps the first block's cells onto themselves, so
-  // a prefix of 8192 holds two points in half of its cells. A table of 2^15 would cure it:
-  // the swap search then took 22 s and still left collisions.
-  uint32_t lens(uint32_t i) const { return reordered(lens_, i); }
+  uint32_t lens(uint32_t i) const { return lens_(i); }
   // The first bounce's light point and BSDF direction, each stratified with the pixel in 4D
-  // as the lens is, by orders of their own.
-  uint32_t light(uint32_t i) const { return reordered(light_, i); }
-  uint32_t bsdf(uint32_t i) const { return reordered(bsdf_, i); }
+  // as the lens is, by maps of their own.
+  uint32_t light(uint32_t i) const { return light_(i); }
+  uint32_t bsdf(uint32_t i) const { return bsdf_(i); }
   // Time stratified with the pixel (3D), or with the pixel and the lens (5D).
-  uint32_t time(uint32_t i, bool with_lens) const {
-    return reordered(with_lens ? time_with_lens_ : time_, i);
-  }
+  uint32_t time(uint32_t i, bool with_lens) const { return with_lens ? time_with_lens_(i) : time_(i); }
 
   explicit StratifiedOrders(const DigitalMatrices& matrices);
 
  private:
-  static uint32_t reordered(const std::vector<uint32_t>& order, uint32_t i) {
-    constexpr uint32_t mask = (1u << log2_size) - 1;
-    return (i & ~mask) | order[i & mask];
-  }
-  std::vector<uint32_t> lens_, light_, bsdf_, time_, time_with_lens_;
+  IndexMap lens_, light_, bsdf_, time_, time_with_lens_;
 };
 
 }  // namespace pmj

@@ -1,6 +1,8 @@
 #include "allocation_bound.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 namespace pmj {
@@ -50,16 +52,64 @@ std::vector<double> SeedSpread::variances() const {
   return v;
 }
 
+double debiased_ratio(double together, double apart, int k_first, int k_second) {
+  // bias(k) = c / (k - 1): together = r + c / (k - 1), apart = r + c * mean(1 / (k_i - 1)).
+  const double bias_together = 1.0 / (k_first + k_second - 1);
+  const double bias_apart = 0.5 * (1.0 / (k_first - 1) + 1.0 / (k_second - 1));
+  return together - (apart - together) * bias_together / (bias_apart - bias_together);
+}
+
 double debiased_allocation_ratio(const SeedSpread& first, const SeedSpread& second, double alpha) {
   SeedSpread both = first;
   both.merge(second);
-  const double together = best_allocation_ratio(both.variances(), alpha);
   const double apart =
       0.5 * (best_allocation_ratio(first.variances(), alpha) + best_allocation_ratio(second.variances(), alpha));
-  // bias(k) = c / (k - 1): together = r + c / (k - 1), apart = r + c * mean(1 / (k_i - 1)).
-  const double bias_together = 1.0 / (both.renders() - 1);
-  const double bias_apart = 0.5 * (1.0 / (first.renders() - 1) + 1.0 / (second.renders() - 1));
-  return together - (apart - together) * bias_together / (bias_apart - bias_together);
+  return debiased_ratio(best_allocation_ratio(both.variances(), alpha), apart, first.renders(), second.renders());
+}
+
+double measured_allocation_ratio(std::span<const std::vector<double>> variances, std::span<const uint32_t> counts,
+                                 size_t at) {
+  if (variances.size() != counts.size() || at >= counts.size())
+    throw std::invalid_argument("measured_allocation_ratio: a variance per count, and `at` among them");
+  if (std::adjacent_find(counts.begin(), counts.end(), std::greater_equal<>()) != counts.end())
+    throw std::invalid_argument("measured_allocation_ratio: counts strictly ascending");
+  const size_t pixels = variances[0].size();
+  // Every pixel starts at the smallest count. Each step along its hull buys a fall in variance
+  // for more samples; the hull's steps buy less and less, so taking every pixel's steps in one
+  // order of falling price per sample takes each pixel's in its own order.
+  struct Step {
+    double samples, fall;
+  };
+  std::vector<Step> steps;
+  std::vector<size_t> hull;
+  double total = 0, uniform = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    total += variances[0][i];
+    uniform += variances[at][i];
+    hull.assign(1, 0);
+    for (size_t k = 1; k < counts.size(); ++k) {
+      if (!(variances[k][i] < variances[hull.back()][i])) continue;  // no lower: never worth its samples
+      auto below = [&](size_t a, size_t b, size_t c) {  // b on or above the chord from a to c
+        return (variances[b][i] - variances[a][i]) * double(counts[c] - counts[a]) >=
+               (variances[c][i] - variances[a][i]) * double(counts[b] - counts[a]);
+      };
+      while (hull.size() >= 2 && below(hull[hull.size() - 2], hull.back(), k)) hull.pop_back();
+      hull.push_back(k);
+    }
+    for (size_t h = 1; h < hull.size(); ++h)
+      steps.push_back({double(counts[hull[h]] - counts[hull[h - 1]]), variances[hull[h - 1]][i] - variances[hull[h]][i]});
+  }
+  if (!(uniform > 0)) return 1.0;
+  std::sort(steps.begin(), steps.end(),
+            [](const Step& a, const Step& b) { return a.fall * b.samples > b.fall * a.samples; });
+  double budget = double(counts[at] - counts[0]) * double(pixels);
+  for (const Step& s : steps) {
+    if (budget <= 0) break;
+    const double share = std::min(1.0, budget / s.samples);
+    total -= share * s.fall;
+    budget -= share * s.samples;
+  }
+  return std::sqrt(std::max(0.0, total) / uniform);
 }
 
 }  // namespace pmj

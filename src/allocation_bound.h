@@ -2,6 +2,7 @@
 // a render's samples to its pixels, for an oracle that knows every pixel's error.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -39,5 +40,22 @@ class SeedSpread {
 // a variance estimate falls as 1/(k - 1)); the ratio over each set alone and over both
 // together give c. Both sets need two renders.
 double debiased_allocation_ratio(const SeedSpread& first, const SeedSpread& second, double alpha);
+
+// The same bound with no model of how a pixel's variance falls: the RMSE ratio of the best
+// choice of every pixel's count among `counts` (strictly ascending), spending what counts[at]
+// for every pixel spends, over the RMSE of that uniform render. variances[k][i]: pixel i's
+// variance at counts[k], measured. Two neighbouring choices may be mixed in proportion (the
+// lower convex hull of each pixel's counts and variances), which makes the total exact. That
+// relaxation only helps the oracle, and so does choosing on noisy variances and being judged
+// on the same ones (the expected least of noisy sums is at most the least expected sum): the
+// ratio is a lower bound, in expectation, on that of any sampler that stops pixels at these
+// counts.
+double measured_allocation_ratio(std::span<const std::vector<double>> variances, std::span<const uint32_t> counts,
+                                 size_t at);
+
+// A ratio from variances over k renders is low by about c / (k - 1). From the ratio over two
+// sets of renders together (k = k_first + k_second) and the mean of the ratios over each set
+// alone, the ratio with c taken out.
+double debiased_ratio(double together, double apart, int k_first, int k_second);
 
 }  // namespace pmj

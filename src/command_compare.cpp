@@ -99,10 +99,13 @@ struct Row {
   double blurred_rmse_mean, blurred_rmse_std, low_frequency_power_mean, low_frequency_power_std;  // error_distribution.h
   // Uniform rows over two seeds or more (else NaN): the rate alpha at which the pixels'
   // variance falls (as n^(-2 alpha)), and the RMSE ratio of the best allocation at that rate;
-  // over four or more, that ratio with the bias of the seeds' noise taken out.
+  // over four or more, that ratio with the bias of the seeds' noise taken out. The same
+  // with no model, from the pixels' variances measured at every count of the row's sequence.
   double error_rate = std::numeric_limits<double>::quiet_NaN();
   double best_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
   double debiased_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
+  double measured_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
+  double debiased_measured_allocation_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The rate at which the total variance falls from count a to count b: alpha in n^(-2 alpha).
@@ -147,7 +150,7 @@ void run_compare(const CompareOptions& o) {
   // rendered. The default pairing, and a lone default screen-space mode, leave the label alone.
   struct Variant {
     std::string name, label;
-    SampleLayout layout, adaptive_layout;
+    SampleLayout layout;
   };
   std::vector<Variant> variants;
   const bool label_pairing = !o.pairings.empty();
@@ -157,8 +160,7 @@ void run_compare(const CompareOptions& o) {
     for (const auto& pairing_text : pairings)
       for (const auto& screen_text : o.screen_spaces) {
         Sequence sequence = make_sequence(name, 1);
-        const Pairing pairing = pairing_text.empty() ? default_pairing(sequence, false) : *parse_pairing(pairing_text);
-        const Pairing adaptive_pairing = pairing_text.empty() ? default_pairing(sequence, true) : pairing;
+        const Pairing pairing = pairing_text.empty() ? default_pairing(sequence) : *parse_pairing(pairing_text);
         ScreenSpace screen = *parse_screen_space(screen_text);
         if (!supports_pairing(sequence, pairing))
           throw std::runtime_error("--pairings: " + name + " cannot be paired '" + pairing_text + "'");
@@ -167,15 +169,11 @@ void run_compare(const CompareOptions& o) {
         std::string label = name;
         if (label_pairing) label += "/pairing=" + pairing_text;
         if (label_screen) label += "/screen=" + screen_text;
-        variants.push_back({name, label, {pixel, pairing, screen}, {pixel, adaptive_pairing, screen}});
+        variants.push_back({name, label, {pixel, pairing, screen}});
       }
 
   std::vector<Row> rows;
-  for (const auto& [name, label, layout, adaptive_layout] : variants) {
-    // One sample first: stratified pairing makes its orders once per process (0.16 s), which
-    // is no render's time.
-    for (const SampleLayout& l : {layout, adaptive_layout})
-      render_sample(view, make_sequence(name, 1), settings, width, height, 0, 0, 0, l);
+  for (const auto& [name, label, layout] : variants) {
     // rmse[k][s], seconds[k][s]: at spp[k] for seed s + 1.
     std::vector<std::vector<double>> rmse(spp.size()), seconds(spp.size()), cpu(spp.size()), blurred(spp.size()),
         low_power(spp.size());
@@ -204,11 +202,15 @@ void run_compare(const CompareOptions& o) {
         cpu[k].push_back(elapsed_cpu);
       }
     }
-    std::vector<std::vector<double>> variances;  // over all seeds, per count
+    // Per count: over all seeds, and over the even and the odd ones where each has two.
+    std::vector<std::vector<double>> variances, even_variances, odd_variances;
     for (const auto& [even, odd] : spread) {
       SeedSpread all = even;
       all.merge(odd);
       variances.push_back(all.variances());
+      if (o.seeds < 4) continue;
+      even_variances.push_back(even.variances());
+      odd_variances.push_back(odd.variances());
     }
     const size_t first_row = rows.size();
     for (size_t k = 0; k < spp.size(); ++k) {
@@ -223,8 +225,13 @@ void run_compare(const CompareOptions& o) {
       auto total = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
       row.error_rate = j == k ? 0.5 : variance_rate(total(variances[j]), total(variances[k]), spp[j], spp[k]);
       row.best_allocation_ratio = best_allocation_ratio(variances[k], row.error_rate);
-      if (o.seeds >= 4)
-        row.debiased_allocation_ratio = debiased_allocation_ratio(spread[k][0], spread[k][1], row.error_rate);
+      row.measured_allocation_ratio = measured_allocation_ratio(variances, spp, k);
+      if (o.seeds < 4) continue;
+      row.debiased_allocation_ratio = debiased_allocation_ratio(spread[k][0], spread[k][1], row.error_rate);
+      const double apart = 0.5 * (measured_allocation_ratio(even_variances, spp, k) +
+                                  measured_allocation_ratio(odd_variances, spp, k));
+      row.debiased_measured_allocation_ratio = debiased_ratio(row.measured_allocation_ratio, apart,
+                                                              spread[k][0].renders(), spread[k][1].renders());
     }
     // Adaptive renders up to the largest count, each from scratch: one row per threshold.
     for (double threshold : o.adaptive) {
@@ -238,7 +245,7 @@ void run_compare(const CompareOptions& o) {
         auto start = std::chrono::steady_clock::now();
         double start_cpu = cpu_seconds();
         std::vector<float> pixel_errors;
-        while (adaptive_pass(view, sequence, settings, film, adaptive, adaptive_layout, pixel_errors).samples > 0) {}
+        while (adaptive_pass(view, sequence, settings, film, adaptive, layout, pixel_errors).samples > 0) {}
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         cpus.push_back(cpu_seconds() - start_cpu);
         ErrorDistribution error = error_distribution(film_image(film), reference);
@@ -263,28 +270,33 @@ void run_compare(const CompareOptions& o) {
   if (o.seeds >= 2)
     std::printf("best alloc: the RMSE ratio an oracle's allocation of the same samples to pixels would reach, with "
                 "each pixel's variance falling as n^(-2 alpha), alpha measured over the seeds; it comes out low "
-                "by about c / (seeds - 1), and debiased takes that out, c measured from half of the seeds\n");
-  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s %6s %10s %8s\n", "sequence", "spp", "rmse", "rmse sd",
-              "seconds", "cpu s", "Msamples/s", "blurred rmse", "low power", "alpha", "best alloc", "debiased");
+                "by about c / (seeds - 1), and debiased takes that out, c measured from half of the seeds; "
+                "measured: the same with no model, each pixel's count chosen among the --spp counts from its "
+                "variance measured at each (a lower bound for a sampler that stops pixels at those counts)\n");
+  std::printf("%-30s %8s %12s %12s %10s %10s %12s %12s %9s %6s %10s %8s %8s %8s\n", "sequence", "spp", "rmse",
+              "rmse sd", "seconds", "cpu s", "Msamples/s", "blurred rmse", "low power", "alpha", "best alloc",
+              "debiased", "measured", "debiased");
   for (const Row& r : rows)
-    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f %6.2f %10.3f %8.3f\n",
+    std::printf("%-30s %8.6g %12.6g %12.3g %10.3f %10.3f %12.3f %12.6g %9.3f %6.2f %10.3f %8.3f %8.3f %8.3f\n",
                 r.sequence.c_str(), r.spp, r.rmse_mean, r.rmse_std, r.seconds_mean, r.cpu_seconds_mean,
                 r.samples_per_second * 1e-6, r.blurred_rmse_mean, r.low_frequency_power_mean, r.error_rate,
-                r.best_allocation_ratio, r.debiased_allocation_ratio);
+                r.best_allocation_ratio, r.debiased_allocation_ratio, r.measured_allocation_ratio,
+                r.debiased_measured_allocation_ratio);
   if (!o.csv.empty()) {
     std::string temporary = o.csv + ".partial";
     {
       std::ofstream out(temporary);
       out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,"
              "blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,"
-             "best_allocation_ratio,debiased_allocation_ratio\n";
+             "best_allocation_ratio,debiased_allocation_ratio,measured_allocation_ratio,debiased_measured_allocation_ratio\n";
       out.precision(9);
       for (const Row& r : rows)
         out << o.scene << ',' << r.sequence << ',' << r.spp << ',' << o.seeds << ',' << r.rmse_mean << ','
             << r.rmse_std << ',' << r.seconds_mean << ',' << r.samples_per_second << ',' << r.cpu_seconds_mean << ','
             << floor << ',' << r.blurred_rmse_mean << ',' << r.blurred_rmse_std << ',' << r.low_frequency_power_mean
             << ',' << r.low_frequency_power_std << ',' << r.error_rate << ',' << r.best_allocation_ratio
-            << ',' << r.debiased_allocation_ratio << '\n';
+            << ',' << r.debiased_allocation_ratio << ',' << r.measured_allocation_ratio << ','
+            << r.debiased_measured_allocation_ratio << '\n';
       if (!out) throw std::runtime_error(o.csv + ": cannot write");
     }
     std::filesystem::rename(temporary, o.csv);

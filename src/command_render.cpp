@@ -287,7 +287,7 @@ void run_render(RenderOptions o) {
     width = std::clamp(int(std::lround(512 * scene.camera.aspect)), 1, 16384);
   }
   Sequence sequence = make_sequence(o.sequence, o.seed);
-  if (o.pairing.empty()) o.pairing = pairing_name(default_pairing(sequence, o.adaptive > 0));
+  if (o.pairing.empty()) o.pairing = pairing_name(default_pairing(sequence));
   if (!supports_pairing(sequence, *parse_pairing(o.pairing)))
     throw std::runtime_error("--pairing " + o.pairing + ": " + o.sequence +
                              " cannot be paired so (naive: sobol-rot, sobol-xor, sobol-owen, pmj02; stratified: "
@@ -343,9 +343,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--pairing", o->pairing,
                   "How the pixel's pattern combines with the lens, time, first light point and first BSDF "
                   "direction: naive (each in the sequence's order: correlated), shuffled (each order "
-                  "shuffled), stratified (orders chosen so that every power-of-two prefix is stratified "
-                  "in 4D, 3D or 5D). Default: stratified for sobol-xor, sobol-owen and pmj02, shuffled "
-                  "for the others and for adaptive renders")
+                  "shuffled), stratified (orders chosen so that every power-of-two prefix, and every aligned "
+                  "block, is stratified in 4D, 3D or 5D). Default: stratified for sobol-xor, sobol-owen "
+                  "and pmj02, shuffled for the others")
       ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
   cmd->add_option("--screen-space", o->screen_space,
                   "How pixels' first samples relate across the screen: independent, blocks (stratified over "

@@ -65,7 +65,7 @@ ls "$work" | grep -q partial && fail "a partial file was left behind"
 render --spp 16 --max-depth 3 -o "$work/ref.exr" || fail "reference render"
 "$pmjtrace" compare "$scene" --reference "$work/ref.exr" --sequences pmj02,random --spp 4,16 --seeds 1 \
   --max-depth 3 --csv "$work/cmp.csv" > "$work/cmp.txt" 2> "$work/log" || fail "compare: $(cat "$work/log")"
-head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,best_allocation_ratio,debiased_allocation_ratio' \
+head -1 "$work/cmp.csv" | grep -qx 'scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,best_allocation_ratio,debiased_allocation_ratio,measured_allocation_ratio,debiased_measured_allocation_ratio' \
   || fail "CSV header: $(head -1 "$work/cmp.csv")"
 [ "$(tail -n +2 "$work/cmp.csv" | wc -l)" -eq 4 ] || fail "expected 4 CSV rows"
 awk -F, '$2 == "pmj02" && $3 == 16 { exit !($5 == 0) }' "$work/cmp.csv" || fail "pmj02 seed 1 at 16 spp is not its own reference"
@@ -77,11 +77,13 @@ awk -F, '$2 == "random" && $3 == 4 { exit !($11 > 0 && $11 < $5 && $13 > 0) }' "
   --adaptive 0.1 --min-spp 4 --csv "$work/cmpa.csv" > /dev/null 2> "$work/log" || fail "compare --adaptive: $(cat "$work/log")"
 awk -F, '$2 == "pmj02/adaptive=0.1" { found = 1; ok = $5 !~ /nan/ && $5 > 0 && $6 !~ /nan/ && $11 !~ /nan/ && $11 > 0 }
          END { exit !(found && ok) }' "$work/cmpa.csv" || fail "compare --adaptive row: $(grep adaptive "$work/cmpa.csv")"
-# Over two seeds, uniform rows carry the variance's rate and the oracle allocation's ratio,
-# which can only be at most 1; adaptive rows and single-seed runs carry neither.
-awk -F, '$2 == "pmj02" { rows++; ok += $15 > 0 && $16 > 0 && $16 <= 1 } $2 ~ /adaptive/ { na = $16 ~ /nan/ }
+# Over two seeds, uniform rows carry the variance's rate and the oracle allocations' ratios,
+# modelled and measured, which can only be at most 1; adaptive rows and single-seed runs carry
+# none.
+awk -F, '$2 == "pmj02" { rows++; ok += $15 > 0 && $16 > 0 && $16 <= 1 && $18 > 0 && $18 <= 1 }
+         $2 ~ /adaptive/ { na = $16 ~ /nan/ && $18 ~ /nan/ }
          END { exit !(rows == 2 && ok == 2 && na) }' "$work/cmpa.csv" || fail "compare bound columns: $(cat "$work/cmpa.csv")"
-awk -F, 'NR > 1 { exit !($16 ~ /nan/) }' "$work/cmp.csv" || fail "a single-seed compare claims a bound"
+awk -F, 'NR > 1 { exit !($16 ~ /nan/ && $18 ~ /nan/) }' "$work/cmp.csv" || fail "a single-seed compare claims a bound"
 "$pmjtrace" compare "$scene" --reference "$work/missing.exr" > /dev/null 2> "$work/err" && fail "compare without reference succeeded"
 grep -q "missing.exr: cannot read the reference" "$work/err" || fail "compare: $(cat "$work/err")"
 

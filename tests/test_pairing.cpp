@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "hash.h"
 #include "pairing.h"
 #include "pixel_radiance.h"
 
@@ -44,67 +45,78 @@ std::vector<Draw> draws(const S& sequence, Pairing pairing, bool lens_drawn, uin
 }
 
 // Cells of the 4D (pixel + lens, pixel + first light point, pixel + first BSDF direction),
-// 3D (pixel + time) or 5D (pixel + lens + time) grid holding a point, among the first 2^m
-// draws.
+// 3D (pixel + time) or 5D (pixel + lens + time) grid of 2^m cells holding a point, among the
+// draws [first, first + 2^m).
 enum class Combination { pixel_lens, pixel_light, pixel_bsdf, pixel_time, all };
-size_t occupied(const std::vector<Draw>& d, int m, Combination which) {
-  std::set<uint32_t> cells;
-  for (uint32_t i = 0; i < (1u << m); ++i) {
+size_t occupied(const std::vector<Draw>& d, int m, Combination which, size_t first = 0) {
+  std::vector<bool> held(size_t(1) << m);
+  size_t cells = 0;
+  for (size_t i = first; i < first + (size_t(1) << m); ++i) {
     const Draw& s = d[i];
+    uint32_t c = 0;
     switch (which) {
       case Combination::pixel_lens:
-        cells.insert(cell({s.pixel.x, s.lens.x, s.pixel.y, s.lens.y}, m));
+        c = cell({s.pixel.x, s.lens.x, s.pixel.y, s.lens.y}, m);
         break;
       case Combination::pixel_light:
-        cells.insert(cell({s.pixel.x, s.light.x, s.pixel.y, s.light.y}, m));
+        c = cell({s.pixel.x, s.light.x, s.pixel.y, s.light.y}, m);
         break;
       case Combination::pixel_bsdf:
-        cells.insert(cell({s.pixel.x, s.bsdf.x, s.pixel.y, s.bsdf.y}, m));
+        c = cell({s.pixel.x, s.bsdf.x, s.pixel.y, s.bsdf.y}, m);
         break;
       case Combination::pixel_time:
-        cells.insert(cell({s.pixel.x, s.time, s.pixel.y}, m));
+        c = cell({s.pixel.x, s.time, s.pixel.y}, m);
         break;
       case Combination::all:
-        cells.insert(cell({s.pixel.x, s.lens.x, s.time, s.pixel.y, s.lens.y}, m));
+        c = cell({s.pixel.x, s.lens.x, s.time, s.pixel.y, s.lens.y}, m);
         break;
     }
+    cells += !held[c];
+    held[c] = true;
   }
-  return cells.size();
+  return cells;
 }
 
+constexpr Combination four_d[] = {Combination::pixel_lens, Combination::pixel_light, Combination::pixel_bsdf};
+
 // With the pixel's samples read in order and the lens, time, first light point and first
-// BSDF direction through the stratified orders, every power-of-two prefix up to the table's
-// 4096 holds one point in every cell, for several
-// pixels and the three digital sequences that keep strata. Owen scrambling and digit xor map
-// dyadic cells onto dyadic cells, so the orders, computed on the bare points, survive. Past
-// the table, each block of 4096 is stratified on its own.
+// BSDF direction through the stratified maps, every power-of-two prefix up to 2^16 holds one
+// point in every cell, for several pixels and the three digital sequences that keep strata.
+// Owen scrambling and digit xor map dyadic cells onto dyadic cells, so the maps, found on the
+// bare points, survive.
 TEST(StratifiedPairing, EveryPrefixFillsThe4D3DAnd5DGrids) {
-  static constexpr Combination four_d[] = {Combination::pixel_lens, Combination::pixel_light, Combination::pixel_bsdf};
-  constexpr int table = StratifiedOrders::log2_size;
+  constexpr int largest = 16;
   auto check = [](const auto& sequence, const std::string& name) {
-    for (uint64_t domain : {0u, 77u, 123456u}) {
-      auto with_lens = draws(sequence, Pairing::stratified, true, domain, 3u << table);
-      auto without = draws(sequence, Pairing::stratified, false, domain, 3u << table);
-      for (int m = 1; m <= table; ++m) {
+    for (uint64_t domain : {0u, 123456u}) {
+      auto with_lens = draws(sequence, Pairing::stratified, true, domain, 1u << largest);
+      auto without = draws(sequence, Pairing::stratified, false, domain, 1u << largest);
+      for (int m = 1; m <= largest; ++m) {
         for (Combination c : four_d)
           EXPECT_EQ(occupied(with_lens, m, c), 1u << m) << name << " 4D " << int(c) << ", 2^" << m;
         EXPECT_EQ(occupied(with_lens, m, Combination::all), 1u << m) << name << " 5D, 2^" << m;
         EXPECT_EQ(occupied(without, m, Combination::pixel_time), 1u << m) << name << " 3D, 2^" << m;
-      }
-      for (uint32_t block : {1u, 2u}) {
-        auto first = [&](const std::vector<Draw>& d) {
-          return std::vector<Draw>(d.begin() + (block << table), d.begin() + ((block + 1) << table));
-        };
-        for (Combination c : four_d)
-          EXPECT_EQ(occupied(first(with_lens), table, c), 1u << table) << name << " 4D " << int(c) << ", block " << block;
-        EXPECT_EQ(occupied(first(with_lens), table, Combination::all), 1u << table) << name << " block " << block;
-        EXPECT_EQ(occupied(first(without), table, Combination::pixel_time), 1u << table) << name << " block " << block;
       }
     }
   };
   check(Pmj02Sequence(5), "pmj02");
   check(SobolOwenSequence(5), "sobol-owen");
   check(SobolXorSequence(5), "sobol-xor");
+}
+
+// A render that stops inside a level holds whole aligned blocks, and each is stratified as a
+// prefix of its size is: every block of 2^j samples below 2^13, for every j.
+TEST(StratifiedPairing, EveryAlignedBlockFillsItsGrids) {
+  constexpr int largest = 13;
+  const Pmj02Sequence pmj02(3);
+  auto with_lens = draws(pmj02, Pairing::stratified, true, 77, 1u << largest);
+  auto without = draws(pmj02, Pairing::stratified, false, 77, 1u << largest);
+  for (int j = 1; j < largest; ++j)
+    for (size_t first = size_t(1) << j; first < (size_t(1) << largest); first += size_t(1) << j) {
+      for (Combination c : four_d)
+        ASSERT_EQ(occupied(with_lens, j, c, first), 1u << j) << "4D " << int(c) << ", [" << first << ", +2^" << j << ")";
+      ASSERT_EQ(occupied(with_lens, j, Combination::all, first), 1u << j) << "5D, [" << first << ", +2^" << j << ")";
+      ASSERT_EQ(occupied(without, j, Combination::pixel_time, first), 1u << j) << "3D, [" << first << ", +2^" << j << ")";
+    }
 }
 
 // Naive pairing reads scrambles of the same points in the same order: the 4D points of 256
@@ -124,24 +136,28 @@ TEST(StratifiedPairing, NaivePairingCorrelatesAndShufflingDecorrelates) {
   EXPECT_NEAR(double(shuffled) / pixels, 162.0, 8.0);
 }
 
-// The orders only reorder points within each level [2^k, 2^(k+1)): a pattern's power-of-two
-// prefixes hold the same points in every pairing.
-TEST(StratifiedPairing, OrdersPermuteWithinLevels) {
+// The maps send every aligned block of 2^k indices onto an aligned block of 2^k: a pattern's
+// power-of-two prefixes hold the same points in every pairing, and so does each level
+// [2^k, 2^(k+1)).
+TEST(StratifiedPairing, MapsKeepAlignedBlocks) {
   const auto& orders = StratifiedOrders::get(pmj02_matrices);
-  for (bool lens : {false, true}) {
-    constexpr uint32_t n = 1u << (StratifiedOrders::log2_size + 1);
-    for (uint32_t s = 1; s < n; s *= 2) {
-      std::set<uint32_t> level_lens, level_time;
-      for (uint32_t i = s; i < 2 * s; ++i) level_lens.insert(orders.lens(i)), level_time.insert(orders.time(i, lens));
-      EXPECT_EQ(level_lens.size(), s);
-      EXPECT_EQ(*level_lens.begin(), s);
-      EXPECT_EQ(*level_lens.rbegin(), 2 * s - 1);
-      EXPECT_EQ(level_time.size(), s);
-      EXPECT_EQ(*level_time.begin(), s);
-      EXPECT_EQ(*level_time.rbegin(), 2 * s - 1);
+  SplitMix64 rng(11);
+  for (int trial = 0; trial < 10000; ++trial) {
+    const uint32_t i = rng.next_u32();
+    for (int k = 0; k < 32; ++k) {
+      const uint32_t block = uint32_t(i & ~((uint64_t(1) << k) - 1));  // the block's first index
+      for (bool lens : {false, true}) ASSERT_EQ(orders.time(i, lens) >> k, orders.time(block, lens) >> k) << i;
+      ASSERT_EQ(orders.lens(i) >> k, orders.lens(block) >> k) << i << " at 2^" << k;
+      ASSERT_EQ(orders.light(i) >> k, orders.light(block) >> k) << i << " at 2^" << k;
+      ASSERT_EQ(orders.bsdf(i) >> k, orders.bsdf(block) >> k) << i << " at 2^" << k;
     }
-    EXPECT_EQ(orders.lens(0), 0u);
   }
+  std::set<uint32_t> level;
+  for (uint32_t i = 1u << 12; i < 1u << 13; ++i) level.insert(orders.light(i));
+  EXPECT_EQ(level.size(), 1u << 12);
+  EXPECT_EQ(*level.begin(), 1u << 12);
+  EXPECT_EQ(*level.rbegin(), (1u << 13) - 1);
+  EXPECT_EQ(orders.lens(0), 0u);
 }
 
 // The seed's ranking on a 4D integral, the pixel and lens of a thin-lens camera in miniature:

@@ -36,11 +36,8 @@ concept OrderedSequence = requires(const S& s) { s.ordered_pattern(0, 0); };
 // Whether the sequence can be paired that way; `stratified` also needs a randomisation that
 // keeps the strata.
 bool supports_pairing(const Sequence& sequence, Pairing pairing);
-// What the command line uses unless told: stratified where the sequence supports it, for
-// uniform renders. Adaptive passes end inside a level [2^k, 2^(k+1)), whose points the
-// stratified orders scatter (on anchor cornell adaptive RMSE rose 4-7% with them, uniform
-// RMSE did not move), so adaptive renders are shuffled.
-Pairing default_pairing(const Sequence& sequence, bool adaptive);
+// What the command line uses unless told: stratified where the sequence supports it.
+Pairing default_pairing(const Sequence& sequence);
 
 // Whether the sequence's patterns keep their strata under a digit xor, as screen-space modes
 // other than `independent` need.

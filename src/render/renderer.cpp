@@ -112,8 +112,8 @@ bool supports_pairing(const Sequence& sequence, Pairing pairing) {
       sequence);
 }
 
-Pairing default_pairing(const Sequence& sequence, bool adaptive) {
-  return !adaptive && supports_pairing(sequence, Pairing::stratified) ? Pairing::stratified : Pairing::shuffled;
+Pairing default_pairing(const Sequence& sequence) {
+  return supports_pairing(sequence, Pairing::stratified) ? Pairing::stratified : Pairing::shuffled;
 }
 
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
