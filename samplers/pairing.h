@@ -55,7 +55,7 @@ class IndexMap {
   std::array<uint32_t, 4 * 256> bytes_{};
 };
 
-// The maps for one digital sequence, computed once per process (in well under a millisecond).
+// The maps for one digital sequence, computed once per process (about 15 ms).
 // Pixel index i pairs with point map(i) of the partner's pattern: the pairs form a digital
 // net whose matrices are the pattern's and the pattern's times the map's, and the map's
 // columns are chosen one at a time, lowest first, so that each prefix of 2^m points has full

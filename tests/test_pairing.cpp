@@ -6,6 +6,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -134,6 +135,34 @@ TEST(StratifiedPairing, NaivePairingCorrelatesAndShufflingDecorrelates) {
   EXPECT_LE(double(naive) / pixels, 32.0);
   // Independent points: 256 (1 - (255/256)^256) = 162 cells on average, s.d. about 5.
   EXPECT_NEAR(double(shuffled) / pixels, 162.0, 8.0);
+}
+
+// Of the 2D elementary intervals of 2^m cells (a bits of one axis, m - a of the other) in the
+// projections that pair a pixel coordinate with time, the share the first 2^m draws fill, over
+// m = 1..12: the 3D and 5D grids ask for one shape each, and the time maps are chosen to fill
+// the others too. The first map the grids allow fills 0.52-0.63 of them, the chosen ones
+// 0.73-0.82.
+TEST(StratifiedPairing, TimeFillsMostElementaryIntervalsWithThePixel) {
+  constexpr int largest = 12;
+  const Pmj02Sequence pmj02(21);
+  auto share = [&](bool lens_drawn, auto pixel) {
+    const auto d = draws(pmj02, Pairing::stratified, lens_drawn, 5, 1u << largest);
+    int filled = 0, shapes = 0;
+    for (int m = 1; m <= largest; ++m)
+      for (int a = 0; a <= m; ++a, ++shapes) {
+        std::set<uint32_t> cells;
+        for (uint32_t i = 0; i < (1u << m); ++i)
+          cells.insert(uint32_t(double(pixel(d[i])) * (1u << a)) << (m - a) |
+                       uint32_t(double(d[i].time) * (1u << (m - a))));
+        filled += cells.size() == (1u << m);
+      }
+    return double(filled) / shapes;
+  };
+  auto x = [](const Draw& s) { return s.pixel.x; };
+  auto y = [](const Draw& s) { return s.pixel.y; };
+  const double shares[] = {share(false, x), share(false, y), share(true, x), share(true, y)};
+  std::printf("filled: time %.3f %.3f, time with lens %.3f %.3f\n", shares[0], shares[1], shares[2], shares[3]);
+  for (double s : shares) EXPECT_GT(s, 0.7);
 }
 
 // The maps send every aligned block of 2^k indices onto an aligned block of 2^k: a pattern's
