@@ -91,8 +91,9 @@ int filled_intervals(const std::array<const Axis*, 2>& plane, int m) {
   return filled;
 }
 
-// The coordinates of a pattern read through a map.
-struct Partner {
+// A 2D pattern's coordinates as functions of the index: the pixel's, or a partner's read
+// through its map.
+struct Coordinates {
   Axis x{}, y{};
 };
 
@@ -104,7 +105,7 @@ struct Partner {
 // elementary intervals its prefix fills in those 2D projections: the 3D grid asks for one
 // shape of cell over pixel x and time, and motion blur integrates along that projection.
 IndexMap stratifying_map(const DigitalMatrices& matrices, std::span<const Axis* const> grid,
-                         std::span<const std::array<const Axis*, 2>> planes, Partner& partner, uint64_t seed) {
+                         std::span<const std::array<const Axis*, 2>> planes, Coordinates& partner, uint64_t seed) {
   constexpr int candidates = 32, scored_levels = 16;
   SplitMix64 rng(seed);
   std::array<uint32_t, 32> columns{};
@@ -136,7 +137,7 @@ IndexMap stratifying_map(const DigitalMatrices& matrices, std::span<const Axis* 
 }  // namespace
 
 StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
-  Partner pixel;
+  Coordinates pixel;
   for (int k = 0; k < 32; ++k) {
     const std::array<uint32_t, 2> p = matrices.point(1u << k);
     pixel.x[size_t(k)] = p[0], pixel.y[size_t(k)] = p[1];
@@ -144,8 +145,8 @@ StratifiedOrders::StratifiedOrders(const DigitalMatrices& matrices) {
   // Distinct seeds give distinct maps, so that lens, light and BSDF, paired with each other,
   // are not tied together. Scoring the 4D maps' projections too, as the time maps' are, gave
   // nothing on seven scenes and cost depth of field 15% at 256 spp.
-  Partner lens, light, bsdf, time, time_with_lens;
-  auto four_d = [&](Partner& partner, uint64_t seed) {
+  Coordinates lens, light, bsdf, time, time_with_lens;
+  auto four_d = [&](Coordinates& partner, uint64_t seed) {
     return stratifying_map(matrices, std::array<const Axis*, 4>{&pixel.x, &partner.x, &pixel.y, &partner.y}, {},
                            partner, seed);
   };
