@@ -1,6 +1,7 @@
 # Experiments shared by the command line and the tests.
 add_library(pmjtrace_analysis STATIC
   allocation_bound.cpp
+  bench_lane_wavefront.cpp
   convergence.cpp
   image_comparison.cpp
   integrands.cpp)

@@ -21,6 +21,7 @@
 
 #include "bits.h"
 #include "camera_rays.h"
+#include "bench_lane_wavefront.h"
 #include "bench_timing.h"
 #include "commands.h"
 #include "gltf_scene.h"
@@ -226,13 +227,6 @@ void fill_packet(const std::vector<R>& rays, size_t first, RTCRay8& packet, int*
   }
 }
 
-RTCIntersectContext incoherent_context() {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  return context;
-}
-
 // The closest hits of a set of rays, or whether each shadow ray is blocked: one ray at a time
 // through RayTracer, or eight at a time through the packet API.
 template <bool Packets>
@@ -248,7 +242,7 @@ void trace_closest(const RayTracer& tracer, const std::vector<Ray>& rays, std::v
       alignas(32) int valid[8];
       fill_packet(rays, first, packet.ray, valid);
       for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      RTCIntersectContext context = incoherent_context();
+      RTCIntersectContext context = RayTracer::incoherent_context();
       rtcIntersect8(valid, tracer.embree_scene(), &context, &packet);
       for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) {
         found[first + k] = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
@@ -269,7 +263,7 @@ void trace_shadows(const RayTracer& tracer, const std::vector<ShadowRay>& rays, 
       alignas(32) RTCRay8 packet;
       alignas(32) int valid[8];
       fill_packet(rays, first, packet, valid);
-      RTCIntersectContext context = incoherent_context();
+      RTCIntersectContext context = RayTracer::incoherent_context();
       rtcOccluded8(valid, tracer.embree_scene(), &context, &packet);
       for (size_t k = 0; k < 8 && first + k < rays.size(); ++k) blocked[first + k] = packet.tfar[k] < 0.0f;
     }
@@ -536,8 +530,14 @@ void print_mean(const char* name, glm::dvec3 mean) {
   std::printf("  %-30s %.4f %.4f %.4f\n", name, mean.x, mean.y, mean.z);
 }
 
+// The vectorised wavefront, watertight and not, or nothing on a CPU without AVX2.
+struct LaneFigures {
+  LaneWavefrontFigures watertight, fast;
+};
+
 void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigures& bare,
-                  const WaveFigures& wave_single, const WaveFigures& wave_packets, const RendererFigures& pmj02,
+                  const WaveFigures& wave_single, const WaveFigures& wave_packets,
+                  const std::optional<LaneFigures>& lanes, const RendererFigures& pmj02,
                   const RendererFigures& random, const std::vector<SamplingFigures>& sampling) {
   std::printf("\nraw Embree rays, 1 thread                       Mrays/s\n");
   std::printf("  %-44s %7.2f\n", "coherent primary (pixel centres, scanlines)", 1e-6 * rays.primary);
@@ -555,7 +555,11 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
               wave_single.rate / bare.rate);
   std::printf("  %-30s %9.3f %6.3f\n", "bare, wavefront, 8-wide packets", 1e-6 * wave_packets.rate,
               wave_packets.rate / bare.rate);
-  std::printf("  (the wavefront: batches of %d paths, each segment's rays traced before any is shaded)\n",
+  if (lanes)
+    std::printf("  %-30s %9.3f %6.3f\n", "bare, wavefront, vectorised", 1e-6 * lanes->watertight.rate,
+                lanes->watertight.rate / bare.rate);
+  std::printf("  (the wavefront: batches of %d paths, each segment's rays traced before any is shaded;\n"
+              "  vectorised: 8-wide packets, the hits shaded 8 at a time with AVX2, light points by area)\n",
               wave_batch);
   std::printf("  %-30s %9.3f %6.3f\n", "renderer, pmj02", 1e-6 * pmj02.single, pmj02.single / bare.rate);
   std::printf("  %-30s %9.3f %6.3f\n", "renderer, random", 1e-6 * random.single, random.single / bare.rate);
@@ -566,6 +570,17 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   for (auto [name, f] : {std::pair{"pmj02", &pmj02}, std::pair{"random", &random}})
     std::printf("  %-12s %9.3f %9.3f %9.2f %11.2f\n", name, 1e-6 * f->single, 1e-6 * f->parallel,
                 f->parallel / f->single, f->parallel / f->single / s.threads);
+
+  if (lanes) {
+    // Embree's calls alone, inside the leanest tracer: what a renderer's path cannot go below.
+    std::printf("\nthe vectorised wavefront's time per path, 1 thread      us/path   in Embree   the rest\n");
+    for (auto [name, f] : {std::pair{"watertight intersection (as rendered)", &lanes->watertight},
+                           std::pair{"Embree's robust mode off", &lanes->fast}})
+      std::printf("  %-44s %9.3f %11.3f %10.3f\n", name, 1e6 / f->rate, 1e6 * f->embree_fraction / f->rate,
+                  1e6 * (1 - f->embree_fraction) / f->rate);
+  } else {
+    std::printf("\n(the vectorised wavefront needs AVX2 and FMA, which this CPU lacks)\n");
+  }
 
   const PathTotals& t = bare.totals;
   double closest = double(t.closest_rays) / double(t.paths), shadow = double(t.shadow_rays) / double(t.paths);
@@ -597,6 +612,10 @@ void print_report(const BenchSettings& s, const RayFigures& rays, const BareFigu
   print_mean("bare tracer", t.radiance / double(t.paths));
   print_mean("bare, wavefront, single rays", wave_single.mean);
   print_mean("bare, wavefront, packets", wave_packets.mean);
+  if (lanes) {
+    print_mean("bare, wavefront, vectorised", lanes->watertight.mean);
+    print_mean("  robust mode off", lanes->fast.mean);
+  }
   print_mean("renderer, pmj02", pmj02.mean);
   print_mean("renderer, random", random.mean);
 }
@@ -631,8 +650,15 @@ void run_bench_render(const BenchRenderOptions& o) {
   RayFigures rays = measure_rays(view, s);
   BareFigures bare = measure_bare(view, s);
   const WaveFigures wave_single = measure_wave<false>(view, s), wave_packets = measure_wave<true>(view, s);
+  std::optional<LaneFigures> lanes;
+  if (lane_wavefront_supported()) {
+    const RayTracer fast_tracer(scene, Intersection::fast);
+    const SceneView fast_view{scene, fast_tracer, lights};
+    lanes = LaneFigures{measure_lane_wavefront(view, width, height, path_segments, wave_batch, s.seconds),
+                        measure_lane_wavefront(fast_view, width, height, path_segments, wave_batch, s.seconds)};
+  }
 
-  print_report(s, rays, bare, wave_single, wave_packets, pmj02, random, sampling);
+  print_report(s, rays, bare, wave_single, wave_packets, lanes, pmj02, random, sampling);
   std::printf("\npeak resident memory after rendering %dx%d: %.1f MiB (%.1f MiB before loading the scene)\n",
               width, height, render_mib, start_mib);
   std::printf("load average at the end: %.2f\n", load_average());

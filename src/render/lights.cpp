@@ -111,13 +111,23 @@ Lights::Shape Lights::shape(const Emitter& e, float time) const {
   return {p0, mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0};
 }
 
-LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
+size_t Lights::choose(float choice, float& u) const {
   const EmissiveMesh& m = meshes_[find_interval(mesh_cdf_.data(), mesh_cdf_.data() + mesh_cdf_.size(), choice)];
   const double* cdf = triangle_cdf_.data();
-  const size_t k = m.first + find_interval(cdf + m.first, cdf + m.end, u.x);
-  // u.x rescaled over the triangle's interval is uniform again, and kept below 1.
+  const size_t k = m.first + find_interval(cdf + m.first, cdf + m.end, u);
+  // u rescaled over the triangle's interval is uniform again, and kept below 1.
   const double low = k > m.first ? cdf[k - 1] : 0.0;
-  u.x = std::min(float((u.x - low) / (cdf[k] - low)), 0x1.fffffep-1f);
+  u = std::min(float((u - low) / (cdf[k] - low)), 0x1.fffffep-1f);
+  return k;
+}
+
+Lights::Triangle Lights::triangle(size_t k) const {
+  const Emitter& e = triangles_[k];
+  return {e.shape.p0, e.shape.edge1, e.shape.edge2, e.shape.normal, probability_[k] / e.shape.area, e.mesh};
+}
+
+LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
+  const size_t k = choose(choice, u.x);
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
   const Material& material = scene_.materials[mesh.material];

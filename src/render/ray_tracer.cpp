@@ -14,11 +14,11 @@ namespace {
 
 }  // namespace
 
-RayTracer::RayTracer(const Scene& scene) {
+RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) embree_failed(nullptr, "creating a device");
   scene_ = rtcNewScene(device_);
-  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  if (intersection == Intersection::watertight) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];

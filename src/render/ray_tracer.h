@@ -16,9 +16,14 @@ struct Hit {
   float u, v;  // barycentrics of vertices 1 and 2
 };
 
+// How Embree tests triangles: watertight (its robust mode, in which no ray slips between two
+// triangles that share an edge), or its faster default, which can miss at edges. The
+// renderer is watertight; benchmarks measure what that costs.
+enum class Intersection { watertight, fast };
+
 class RayTracer {
  public:
-  explicit RayTracer(const Scene& scene);
+  explicit RayTracer(const Scene& scene, Intersection intersection = Intersection::watertight);
   ~RayTracer();
   RayTracer(const RayTracer&) = delete;
   RayTracer& operator=(const RayTracer&) = delete;
@@ -30,6 +35,13 @@ class RayTracer {
   bool occluded(glm::vec3 origin, glm::vec3 direction, float t_max, float time = 0.0f) const;
   // For benchmarks that measure Embree's packet API on the same scene.
   RTCScene embree_scene() const { return scene_; }
+  // The context such calls take: rays of unrelated directions.
+  static RTCIntersectContext incoherent_context() {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    return context;
+  }
 
  private:
   RTCDevice device_;
