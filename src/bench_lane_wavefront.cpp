@@ -1,7 +1,6 @@
 #include "bench_lane_wavefront.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstring>
 #include <limits>
@@ -18,7 +17,8 @@ namespace pmj {
 bool lane_wavefront_supported() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 
 // Everything below is compiled for AVX2 and FMA, and reached only through the check above.
-// It lives in an anonymous namespace, so no other file links to a copy built for them.
+// Apart from the two entry points it lives in an anonymous namespace, so that no other file
+// links to a copy built for them.
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 
