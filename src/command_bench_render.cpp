@@ -19,10 +19,10 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include "bits.h"
-#include "camera_rays.h"
 #include "bench_lane_wavefront.h"
 #include "bench_timing.h"
+#include "bits.h"
+#include "camera_rays.h"
 #include "commands.h"
 #include "gltf_scene.h"
 #include "hash.h"

@@ -36,10 +36,9 @@ class Lights {
   // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
   float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
 
-  // What sample() builds on, for samplers of their own (the vectorised benchmark). Emitters
-  // are numbered from 0 to count() - 1; choose() picks one as sample() does and rescales u
-  // over its share, which leaves u uniform again.
-  size_t count() const { return triangles_.size(); }
+  // What sample() builds on, for samplers of their own (the vectorised benchmark): choose()
+  // picks an emitter as sample() does and rescales u over its share, which leaves u uniform
+  // again.
   size_t choose(float choice, float& u) const;
   // Emitter k at shutter open: a corner, the edges from it and the unit normal, and the
   // density by area of choosing it and then a point uniform on it.
