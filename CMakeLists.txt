@@ -9,6 +9,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 add_compile_options(-Wall -Wextra)
+# The rules over sample dimensions and modes are switches without a default: a case they
+# miss is an error, not a warning (sampling/dimensions.h).
+add_compile_options(-Werror=switch)
+# A shared library nothing calls into is not loaded (OpenImageIO costs ~0.18 s at start).
+add_link_options(-Wl,--as-needed)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 find_package(CLI11 2 CONFIG REQUIRED)

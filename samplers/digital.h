@@ -16,9 +16,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "bits.h"
-#include "hash.h"
-#include "point.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
+#include "samplers/point.h"
 
 namespace pmj {
 

@@ -1,4 +1,4 @@
-#include "halton.h"
+#include "samplers/halton.h"
 
 #include <algorithm>
 #include <array>

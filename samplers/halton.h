@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "bits.h"
-#include "hash.h"
-#include "point.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
+#include "samplers/point.h"
 
 namespace pmj {
 
@@ -37,6 +37,8 @@ class HaltonSequence {
   static constexpr std::string_view summary =
       R == HaltonRandomisation::rotation ? "Halton (2,3) with Cranley-Patterson rotation"
                                          : "Halton (2,3) with Owen scrambling in each base";
+  // The y coordinate is base 3: a digit xor in base 2 does not keep its strata.
+  static constexpr bool keeps_dyadic_intervals = false;
 
   struct Pattern {
     uint32_t base_x, base_y, offset, x_seed, y_seed;

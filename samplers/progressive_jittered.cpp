@@ -1,9 +1,9 @@
-#include "progressive_jittered.h"
+#include "samplers/progressive_jittered.h"
 
 #include <bit>
 #include <cassert>
 
-#include "toroidal_grid.h"
+#include "samplers/toroidal_grid.h"
 
 namespace pmj {
 

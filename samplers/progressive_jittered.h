@@ -40,9 +40,9 @@
 #include <utility>
 #include <vector>
 
-#include "bits.h"
-#include "hash.h"
-#include "point.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
+#include "samplers/point.h"
 
 namespace pmj {
 

@@ -1,4 +1,4 @@
-#include "sequence.h"
+#include "samplers/sequence.h"
 
 #include <array>
 #include <utility>

@@ -19,10 +19,10 @@
 #include <string_view>
 #include <variant>
 
-#include "digital.h"
-#include "halton.h"
-#include "progressive_jittered.h"
-#include "random.h"
+#include "samplers/digital.h"
+#include "samplers/halton.h"
+#include "samplers/progressive_jittered.h"
+#include "samplers/random.h"
 
 namespace pmj {
 

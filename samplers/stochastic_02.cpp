@@ -22,8 +22,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "progressive_jittered.h"
-#include "toroidal_grid.h"
+#include "samplers/progressive_jittered.h"
+#include "samplers/toroidal_grid.h"
 
 namespace pmj {
 

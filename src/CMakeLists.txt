@@ -1,39 +1,66 @@
-# Experiments shared by the command line and the tests.
-add_library(pmjtrace_analysis STATIC
-  allocation_bound.cpp
-  bench_lane_wavefront.cpp
-  convergence.cpp
-  image_comparison.cpp
-  integrands.cpp)
-target_include_directories(pmjtrace_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pmjtrace_analysis PUBLIC samplers pmjtrace_render TBB::tbb)
+# One library per folder, each depending only on those before it:
+#   samplers <- sampling <- film <- render <- analysis <- cli, and bench <- cli.
+# Every include names its folder ("render/renderer.h"), from this folder or the top one.
+set(PMJTRACE_INCLUDE_ROOTS ${PROJECT_SOURCE_DIR}/src)
 
-# The renderer. OpenImageIO stays out of it: linking it costs ~0.18 s at every start.
+# Turning a sequence into the renderer's samples: the dimension layout, pairing, screen space.
+add_library(pmjtrace_sampling STATIC
+  sampling/pairing.cpp
+  sampling/screen_space.cpp
+  sampling/sequence_traits.cpp)
+target_include_directories(pmjtrace_sampling PUBLIC ${PMJTRACE_INCLUDE_ROOTS})
+target_link_libraries(pmjtrace_sampling PUBLIC samplers)
+
+# The film and its files. OpenImageIO is linked for the PNG preview alone; processes that do
+# not call it do not load it (--as-needed), which saves ~0.18 s at every start.
+add_library(pmjtrace_film STATIC
+  film/exr_file.cpp
+  film/metadata.cpp
+  film/pixel_estimates.cpp
+  film/png_preview.cpp)
+target_link_libraries(pmjtrace_film PUBLIC pmjtrace_sampling OpenEXR::OpenEXR glm::glm OpenImageIO::OpenImageIO)
+
+# The renderer: scene loading, lights, the integrator, passes, adaptive sampling.
 add_library(pmjtrace_render STATIC
   render/adaptive.cpp
-  render/exr_output.cpp
   render/gltf_scene.cpp
+  render/image_decoding.cpp
   render/lights.cpp
-  render/pixel_estimates.cpp
   render/ray_tracer.cpp
   render/renderer.cpp
   render/texture.cpp)
-target_include_directories(pmjtrace_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render)
-target_link_libraries(pmjtrace_render PUBLIC samplers embree TinyGLTF::TinyGLTF OpenEXR::OpenEXR glm::glm TBB::tbb)
+target_link_libraries(pmjtrace_render PUBLIC pmjtrace_film embree TinyGLTF::TinyGLTF TBB::tbb)
 
-# What needs OpenImageIO: texture decoding, the PNG preview and the error's distribution.
-add_library(pmjtrace_images STATIC error_distribution.cpp render/image_decoding.cpp render/png_preview.cpp)
-target_link_libraries(pmjtrace_images PUBLIC pmjtrace_render OpenImageIO::OpenImageIO)
+# The experiments shared by the command line and the tests.
+add_library(pmjtrace_analysis STATIC
+  analysis/allocation_bound.cpp
+  analysis/compare.cpp
+  analysis/convergence.cpp
+  analysis/error_distribution.cpp
+  analysis/image_comparison.cpp
+  analysis/integrands.cpp)
+target_link_libraries(pmjtrace_analysis PUBLIC pmjtrace_render)
 
-add_executable(pmjtrace
-  main.cpp
-  command_bench.cpp
-  command_bench_render.cpp
-  command_compare.cpp
-  command_integrate.cpp
-  command_points.cpp
-  command_reference.cpp
-  command_render.cpp)
-target_compile_definitions(pmjtrace PRIVATE
+# The benchmarks behind `bench` and `bench-render`.
+add_library(pmjtrace_bench STATIC
+  bench/lane_wavefront.cpp
+  bench/render_bench.cpp
+  bench/sequence_bench.cpp)
+target_link_libraries(pmjtrace_bench PUBLIC pmjtrace_render)
+
+# One file per command.
+add_library(pmjtrace_cli STATIC
+  cli/bench.cpp
+  cli/bench_render.cpp
+  cli/compare.cpp
+  cli/integrate.cpp
+  cli/options.cpp
+  cli/points.cpp
+  cli/reference.cpp
+  cli/render.cpp)
+target_compile_definitions(pmjtrace_cli PRIVATE
   PMJTRACE_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf")
-target_link_libraries(pmjtrace PRIVATE pmjtrace_analysis pmjtrace_images CLI11::CLI11)
+target_link_libraries(pmjtrace_cli PUBLIC pmjtrace_analysis pmjtrace_bench CLI11::CLI11)
+
+add_executable(pmjtrace main.cpp)
+target_link_libraries(pmjtrace PRIVATE pmjtrace_cli)

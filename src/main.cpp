@@ -1,73 +1,9 @@
 // pmjtrace: progressive sample sequences and the experiments that compare them.
-#include <charconv>
-#include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <regex>
-#include <stdexcept>
 
-#include "commands.h"
-#include "sequence.h"
-
-namespace pmj {
-
-CLI::Validator sequence_validator() {
-  return CLI::Validator(
-      [](std::string& name) -> std::string {
-        for (const auto& info : sequence_catalogue())
-          if (info.name == name) return {};
-        return "unknown sequence '" + name + "' (known: " + sequence_names() + ")";
-      },
-      "SEQUENCE");
-}
-
-std::pair<int, int> parse_resolution(const std::string& text) {
-  std::smatch m;
-  if (!std::regex_match(text, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
-    throw std::runtime_error("--res: expected WIDTHxHEIGHT, got '" + text + "'");
-  int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 1 || h < 1 || w > 16384 || h > 16384)
-    throw std::runtime_error("--res: width and height must be in 1..16384, got '" + text + "'");
-  return {w, h};
-}
-
-CLI::Validator multiple_of_four_validator() {
-  return CLI::Validator([](std::string& t) -> std::string { return std::stoul(t) % 4 ? "must be a multiple of 4" : ""; },
-                        "MULTIPLE OF 4");
-}
-
-void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule) {
-  command.add_option("--adaptive-rule", rule,
-                     "Adaptive: relative (the class difference over the square root of brightness, as Cycles' "
-                     "below 1) or least-squares (the deviation of the pixel's mean over the square root of its "
-                     "count: samples in proportion to each pixel's noise, for the least squared error; thresholds "
-                     "on another scale)")
-      ->check(CLI::IsMember({"relative", "least-squares"}))
-      ->capture_default_str();
-  command.add_option("--min-spp", min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
-      ->check(CLI::Range(4u, 1u << 24))
-      ->check(multiple_of_four_validator())
-      ->capture_default_str();
-  command.add_option("--adaptive-pool", pool_radius,
-                     "Adaptive: the window of (2r+1)^2 pixels a pixel's error is pooled over (0: its own). Relative rule: "
-                     "the larger of its own error and the window's mean (default 1); least-squares: the window sets "
-                     "the sequence's gain over independent samples (default 4)")
-      ->check(CLI::Range(0, 8));
-}
-
-CLI::Validator seed_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        uint64_t value;
-        auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (text.empty() || error != std::errc() || end != text.data() + text.size())
-          return "seed must be an integer in [0, 2^64), got '" + text + "'";
-        return {};
-      },
-      "SEED");
-}
-
-}  // namespace pmj
+#include "cli/commands.h"
+#include "cli/options.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"pmjtrace: a path tracer driven by progressive sample sequences"};

@@ -7,6 +7,7 @@ add_executable(pmjtrace_tests
   test_convergence.cpp
   test_direct_lighting.cpp
   test_image_comparison.cpp
+  test_metadata.cpp
   test_pairing.cpp
   test_render.cpp
   test_scene_loading.cpp
@@ -16,14 +17,13 @@ add_executable(pmjtrace_tests
   test_spherical_triangle.cpp
   test_stratification.cpp
   test_textures.cpp)
-target_link_libraries(pmjtrace_tests PRIVATE pmjtrace_analysis pmjtrace_render GTest::gtest_main)
+target_link_libraries(pmjtrace_tests PRIVATE pmjtrace_analysis pmjtrace_bench GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(pmjtrace_tests DISCOVERY_TIMEOUT 60)
 
 # What needs OpenImageIO, apart: linking it costs every test process ~0.18 s at start.
 add_executable(pmjtrace_image_tests test_error_distribution.cpp)
-target_link_libraries(pmjtrace_image_tests PRIVATE pmjtrace_images GTest::gtest_main)
-target_include_directories(pmjtrace_image_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pmjtrace_image_tests PRIVATE pmjtrace_analysis GTest::gtest_main)
 gtest_discover_tests(pmjtrace_image_tests DISCOVERY_TIMEOUT 60)
 
 # The plotting scripts run on the built binary (they need Debian's numpy and matplotlib).

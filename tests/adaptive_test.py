@@ -15,67 +15,60 @@ benefit: at equal samples, adaptive pmj02 (thresholds 0.2 and 0.1, up to 1024 sp
 Usage: adaptive_test.py PMJTRACE REPOSITORY NAME calibration|benefit
 """
 
-import csv
-import json
-import math
 import re
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
-from script_support import compare_flags  # noqa: E402
+from script_support import (Failure, check_image, compare_on_reference, exit_with_failures,  # noqa: E402
+                            interpolate_log_log, reference_image, reference_record, reference_test_parser,
+                            run_pmjtrace)
 
 BANDS = {"random": ((0.7, 1.4), (0.6, 1.6)), "pmj02": ((1.2, 2.5), (1.0, 3.0))}
 HELD_THRESHOLDS = (0.2, 0.1)
 PRINTED_THRESHOLDS = (0.05, 0.03, 0.02)
 
 
-def run(*command):
-    result = subprocess.run([str(c) for c in command], capture_output=True, text=True)
-    if result.returncode not in (0, 1):
-        sys.exit(f"{' '.join(map(str, command))} failed: {result.stderr.strip()}")
-    return result.stdout
-
-
-def calibration(pmjtrace, scene, reference, record, work):
+def calibration(pmjtrace, repository, name):
+    record = reference_record(repository, name)
+    scene, reference = repository / record["scene"], reference_image(repository, name)
     failures = []
-    for sequence in ("random", "pmj02", "sobol-owen"):
-        for spp in (16, 64, 256):
-            line = f"{sequence:10} {spp:4} spp:"
-            for split in ([], ["--even-odd-classes"]):
-                image = work / "calibration.exr"
-                run(pmjtrace, "render", scene, "--res", record["resolution"], "--spp", spp, "--sequence", sequence,
-                    "--seed", 3, "-o", image, *record["flags"], *split)
-                out = run(pmjtrace, "check", image, "--reference", reference)
-                m = re.search(r"ratio (\S+); over 4x4 regions (\S+) to (\S+)", out)
-                ratio, low, high = map(float, m.groups())
-                line += f"  {'even/odd' if split else 'classes'} {ratio:.2f} (regions {low:.2f}..{high:.2f})"
-                if not split and sequence in BANDS:
-                    (g0, g1), (r0, r1) = BANDS[sequence]
-                    if not (g0 <= ratio <= g1 and r0 <= low and high <= r1):
-                        failures.append(f"{sequence} at {spp} spp: ratio {ratio:.2f}, regions {low:.2f}..{high:.2f}")
-            print(line)
+    with tempfile.TemporaryDirectory() as work:
+        image = Path(work) / "calibration.exr"
+        for sequence in ("random", "pmj02", "sobol-owen"):
+            for spp in (16, 64, 256):
+                line = f"{sequence:10} {spp:4} spp:"
+                for split in ([], ["--even-odd-classes"]):
+                    run_pmjtrace(pmjtrace, ["render", scene, "--res", record["resolution"], "--spp", spp,
+                                            "--sequence", sequence, "--seed", 3, "-o", image, *record["flags"], *split])
+                    _, out = check_image(pmjtrace, image, reference)
+                    m = re.search(r"ratio (\S+); over 4x4 regions (\S+) to (\S+)", out)
+                    ratio, low, high = map(float, m.groups())
+                    line += f"  {'even/odd' if split else 'classes'} {ratio:.2f} (regions {low:.2f}..{high:.2f})"
+                    if not split and sequence in BANDS:
+                        (g0, g1), (r0, r1) = BANDS[sequence]
+                        if not (g0 <= ratio <= g1 and r0 <= low and high <= r1):
+                            failures.append(f"{sequence} at {spp} spp: ratio {ratio:.2f}, "
+                                            f"regions {low:.2f}..{high:.2f}")
+                print(line)
     return failures
 
 
-def benefit(pmjtrace, scene, reference, record, work):
-    table = work / "benefit.csv"
-    flags = compare_flags(record["flags"])
-    out = run(pmjtrace, "compare", scene, "--reference", reference, "--sequences", "pmj02",
-              "--spp", "4,8,16,32,64,128,256,512,1024", "--seeds", 2, "--csv", table,
-              "--adaptive", ",".join(map(str, HELD_THRESHOLDS + PRINTED_THRESHOLDS)), *flags)
-    print(out, end="")
-    rows = list(csv.DictReader(table.open()))
-    uniform = sorted((float(r["spp"]), float(r["rmse_mean"])) for r in rows if r["sequence"] == "pmj02")
+def benefit(pmjtrace, repository, name):
+    rows = compare_on_reference(pmjtrace, repository, name,
+                                ["--sequences", "pmj02", "--spp", "4,8,16,32,64,128,256,512,1024", "--seeds", 2,
+                                 "--adaptive", ",".join(map(str, HELD_THRESHOLDS + PRINTED_THRESHOLDS))]).values()
+    uniform = sorted((r["spp"], r["rmse_mean"]) for r in rows if r["sequence"] == "pmj02")
     failures = []
     for r in rows:
         if "/adaptive=" not in r["sequence"]:
             continue
-        threshold, spp, rmse = float(r["sequence"].split("=")[1]), float(r["spp"]), float(r["rmse_mean"])
-        (n0, e0), (n1, e1) = next((a, b) for a, b in zip(uniform, uniform[1:]) if a[0] <= spp <= b[0])
-        at_equal = e0 * (e1 / e0) ** (math.log(spp / n0) / math.log(n1 / n0))
+        threshold, spp, rmse = float(r["sequence"].split("=")[1]), r["spp"], r["rmse_mean"]
+        at_equal = interpolate_log_log(uniform, spp)
+        if at_equal is None:
+            failures.append(f"threshold {threshold:g}: {spp:.1f} spp lies outside the uniform runs")
+            continue
         ratio = rmse / at_equal
         held = threshold in HELD_THRESHOLDS
         print(f"threshold {threshold:g}: {spp:.1f} spp, RMSE {rmse:.4g}; uniform at equal samples {at_equal:.4g}; "
@@ -86,15 +79,15 @@ def benefit(pmjtrace, scene, reference, record, work):
 
 
 def main():
-    pmjtrace, repository, name, what = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3], sys.argv[4]
-    references = repository / "tests" / "references"
-    record = json.loads((references / "references.json").read_text())[name]
-    with tempfile.TemporaryDirectory() as work:
-        test = {"calibration": calibration, "benefit": benefit}[what]
-        failures = test(pmjtrace, repository / record["scene"], references / f"{name}.exr", record, Path(work))
-    for f in failures:
-        print("FAIL:", f)
-    sys.exit(1 if failures else 0)
+    parser = reference_test_parser(__doc__)
+    parser.add_argument("test", choices=["calibration", "benefit"])
+    args = parser.parse_args()
+    test = {"calibration": calibration, "benefit": benefit}[args.test]
+    try:
+        failures = test(args.pmjtrace, args.repository, args.name)
+    except Failure as e:
+        sys.exit(str(e))
+    exit_with_failures(failures)
 
 
 if __name__ == "__main__":

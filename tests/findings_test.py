@@ -14,23 +14,19 @@ Prints the table it tested, and the ratios.
 Usage: findings_test.py PMJTRACE REPOSITORY NAME [--seeds K]
 """
 
-import argparse
 import math
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
-from script_support import Failure, compare_on_reference  # noqa: E402
+from script_support import Failure, compare_on_reference, exit_with_failures, reference_test_parser  # noqa: E402
 
 SEQUENCES = ["random", "halton-owen", "sobol-owen", "pmj02"]
 SPP = [32, 48, 64, 100, 128, 256]
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("pmjtrace", type=Path)
-    parser.add_argument("repository", type=Path)
-    parser.add_argument("name")
+    parser = reference_test_parser(__doc__)
     parser.add_argument("--seeds", type=int, default=4)
     args = parser.parse_args()
     try:
@@ -42,7 +38,7 @@ def main():
 
     def mean_and_error(sequence, spp):
         r = rows[(sequence, spp)]
-        return float(r["rmse_mean"]), float(r["rmse_std"]) / math.sqrt(args.seeds)
+        return r["rmse_mean"], r["rmse_std"] / math.sqrt(args.seeds)
 
     def ratio(a, b, spp):
         """a's RMSE over b's, and the standard error of the ratio."""
@@ -71,9 +67,7 @@ def main():
           f"{between[0]:.3f}, {between[1]:.3f}")
     if any(b >= a for a, b in zip(pmj02, pmj02[1:])):
         failures.append(f"pmj02's RMSE does not fall at every step of {SPP}: {pmj02}")
-    for f in failures:
-        print("FAIL:", f)
-    sys.exit(1 if failures else 0)
+    exit_with_failures(failures)
 
 
 if __name__ == "__main__":

@@ -17,14 +17,16 @@ When the check fails, the image, the reference and the error image are left in
 Usage: reference_test.py PMJTRACE REPOSITORY NAME [--bad light|camera] [--failure-dir DIR]
 """
 
-import argparse
 import json
 import math
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+from script_support import (Failure, check_image, reference_image, reference_record,  # noqa: E402
+                            reference_test_parser, run_pmjtrace)
 
 SPP, SEQUENCE, SEED = 256, "random", 1
 
@@ -48,44 +50,39 @@ def break_scene(scene, how, height):
     scene.write_text(json.dumps(gltf))
 
 
-def run(args, *command):
-    return subprocess.run([str(args.pmjtrace), *command], capture_output=True, text=True)
+def render_and_check(args, work):
+    """Renders the scene (broken first with --bad) as its reference was and checks the image
+    against the reference: returns whether it passed, and what check printed."""
+    record = reference_record(args.repository, args.name)
+    scene = args.repository / record["scene"]
+    if args.bad:
+        copy = work / "scene"
+        shutil.copytree(scene.parent, copy)
+        scene = copy / scene.name
+        break_scene(scene, args.bad, int(record["resolution"].split("x")[1]))
+    image = work / f"{args.name}{'-' + args.bad if args.bad else ''}.exr"
+    run_pmjtrace(args.pmjtrace, ["render", scene, "--res", record["resolution"], "--spp", SPP,
+                                 "--sequence", SEQUENCE, "--seed", SEED, "-o", image, *record["flags"]])
+    return check_image(args.pmjtrace, image, reference_image(args.repository, args.name),
+                       ["--failure-dir", args.failure_dir])
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("pmjtrace", type=Path)
-    parser.add_argument("repository", type=Path)
-    parser.add_argument("name")
+    parser = reference_test_parser(__doc__)
     parser.add_argument("--bad", choices=["light", "camera"])
     parser.add_argument("--failure-dir", type=Path, default=Path("reference-failures"))
     args = parser.parse_args()
-    references = args.repository / "tests" / "references"
-    record = json.loads((references / "references.json").read_text())[args.name]
     with tempfile.TemporaryDirectory() as work:
-        work = Path(work)
-        scene = args.repository / record["scene"]
-        if args.bad:
-            copy = work / "scene"
-            shutil.copytree(scene.parent, copy)
-            scene = copy / scene.name
-            break_scene(scene, args.bad, int(record["resolution"].split("x")[1]))
-        image = work / f"{args.name}{'-' + args.bad if args.bad else ''}.exr"
-        rendered = run(args, "render", str(scene), "--res", record["resolution"], "--spp", str(SPP),
-                       "--sequence", SEQUENCE, "--seed", str(SEED), "-o", str(image), *record["flags"])
-        if rendered.returncode != 0:
-            sys.exit(f"render failed: {rendered.stderr.strip()}")
-        checked = run(args, "check", str(image), "--reference", str(references / f"{args.name}.exr"),
-                      "--failure-dir", str(args.failure_dir))
-        print(checked.stdout, end="")
-        if checked.returncode not in (0, 1):  # 1: the images differ; 2: an error
-            sys.exit(f"check failed to run: {checked.stderr.strip()}")
-        passed = checked.returncode == 0
-        if args.bad and passed:
-            sys.exit(f"the {args.bad} defect passed the check: the comparator cannot see it")
-        if not args.bad and not passed:
-            sys.exit(f"{args.name} does not match its reference; images in {args.failure_dir}")
-        print(f"{'defect detected' if args.bad else 'matches its reference'}")
+        try:
+            passed, printed = render_and_check(args, Path(work))
+        except Failure as e:
+            sys.exit(str(e))
+    print(printed, end="")
+    if args.bad and passed:
+        sys.exit(f"the {args.bad} defect passed the check: the comparator cannot see it")
+    if not args.bad and not passed:
+        sys.exit(f"{args.name} does not match its reference; images in {args.failure_dir}")
+    print(f"{'defect detected' if args.bad else 'matches its reference'}")
 
 
 if __name__ == "__main__":

@@ -11,23 +11,19 @@ comparison).
 Usage: screen_space_test.py PMJTRACE REPOSITORY NAME [--seeds K]
 """
 
-import argparse
 import math
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
-from script_support import Failure, compare_on_reference  # noqa: E402
+from script_support import Failure, compare_on_reference, exit_with_failures, reference_test_parser  # noqa: E402
 
 SPP = [1, 2, 4, 8, 16]
 MODES = ["independent", "blocks", "blue-noise"]
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("pmjtrace", type=Path)
-    parser.add_argument("repository", type=Path)
-    parser.add_argument("name")
+    parser = reference_test_parser(__doc__)
     parser.add_argument("--seeds", type=int, default=16)
     args = parser.parse_args()
     try:
@@ -43,9 +39,9 @@ def main():
         pixel the modes leave the variance alone, so it is their MSE that must agree."""
         r = rows[(f"pmj02/screen={mode}", spp)]
         if column == "mse":
-            m, s, k = float(r["rmse_mean"]), float(r["rmse_std"]), args.seeds
+            m, s, k = r["rmse_mean"], r["rmse_std"], args.seeds
             return m * m + s * s * (k - 1) / k, 2 * m * s / math.sqrt(k)
-        return float(r[f"{column}_mean"]), float(r[f"{column}_std"]) / math.sqrt(args.seeds)
+        return r[f"{column}_mean"], r[f"{column}_std"] / math.sqrt(args.seeds)
 
     failures = []
     for mode in ("blocks", "blue-noise"):
@@ -58,8 +54,7 @@ def main():
                 failures.append(f"{mode} does not lower {column}: {m:.4g} against {base:.4g}")
             if not must_fall and abs(base - m) > 4 * se:
                 failures.append(f"{mode} changes the MSE: {m:.4g} against {base:.4g}")
-    if failures:
-        sys.exit("\n".join(failures))
+    exit_with_failures(failures)
 
 
 if __name__ == "__main__":

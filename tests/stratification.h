@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "point.h"
+#include "samplers/point.h"
 
 namespace pmj::test {
 

@@ -6,9 +6,9 @@
 
 #include <tbb/global_control.h>
 
-#include "adaptive.h"
+#include "render/adaptive.h"
 #include "gltf_builder.h"
-#include "gltf_scene.h"
+#include "render/gltf_scene.h"
 
 namespace pmj {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "allocation_bound.h"
+#include "analysis/allocation_bound.h"
 
 namespace pmj {
 namespace {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <set>
 
-#include "bits.h"
-#include "hash.h"
-#include "sequence.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
+#include "samplers/sequence.h"
 
 namespace pmj {
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "progressive_jittered.h"
+#include "samplers/progressive_jittered.h"
 #include "sampling.h"
 #include "stratification.h"
 

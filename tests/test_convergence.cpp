@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "convergence.h"
+#include "analysis/convergence.h"
 #include "sampling.h"
 
 namespace pmj {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "integrator.h"
-#include "spherical_triangle.h"
+#include "render/integrator.h"
+#include "render/spherical_triangle.h"
 #include "sampling.h"
 
 namespace pmj {
@@ -112,10 +112,12 @@ template <class S>
 class TrialSamples {
  public:
   TrialSamples(const S& sequence, uint64_t trial) {
-    for (uint32_t d = 0; d < dimensions::count(1); ++d) patterns_.push_back(sequence.pattern(trial, d));
+    for (uint32_t d = 0; d < pair_count(1); ++d) patterns_.push_back(sequence.pattern(trial, d));
   }
   void start(uint32_t index) { index_ = index; }
-  Point2 get(uint32_t dimension) const { return patterns_.at(dimension).sample(index_); }
+  Point2 get(Dimension dimension, uint32_t bounce = 0) const {
+    return patterns_.at(pair_index(dimension, bounce)).sample(index_);
+  }
 
  private:
   std::vector<typename S::Pattern> patterns_;

@@ -7,7 +7,7 @@
 
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "error_distribution.h"
+#include "analysis/error_distribution.h"
 
 namespace pmj {
 namespace {

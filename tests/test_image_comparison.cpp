@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "image_comparison.h"
+#include "analysis/image_comparison.h"
 
 namespace pmj {
 namespace {

@@ -10,9 +10,9 @@
 #include <set>
 #include <string>
 
-#include "hash.h"
-#include "pairing.h"
-#include "pixel_radiance.h"
+#include "samplers/hash.h"
+#include "sampling/pairing.h"
+#include "sampling/pixel_sampler.h"
 
 namespace pmj {
 namespace {
@@ -34,13 +34,13 @@ struct Draw {
 
 template <class S>
 std::vector<Draw> draws(const S& sequence, Pairing pairing, bool lens_drawn, uint64_t domain, uint32_t n) {
-  PixelSamples<S> samples(sequence, {PixelSampling::box, pairing}, lens_drawn);
+  PixelSampler<S> samples(sequence, {PixelSampling::box, pairing}, lens_drawn);
   samples.start_pixel(int(domain), 0);
   std::vector<Draw> out;
   for (uint32_t i = 0; i < n; ++i) {
     samples.start(i);
-    out.push_back({samples.get(dimensions::pixel), samples.get(dimensions::lens), samples.get(dimensions::light(0)),
-                   samples.get(dimensions::bsdf(0)), samples.get(dimensions::time).x});
+    out.push_back({samples.get(Dimension::pixel), samples.get(Dimension::lens), samples.get(Dimension::light, 0),
+                   samples.get(Dimension::bsdf, 0), samples.get(Dimension::time).x});
   }
   return out;
 }
@@ -175,18 +175,18 @@ TEST(StratifiedPairing, MapsKeepAlignedBlocks) {
     const uint32_t i = rng.next_u32();
     for (int k = 0; k < 32; ++k) {
       const uint32_t block = uint32_t(i & ~((uint64_t(1) << k) - 1));  // the block's first index
-      for (bool lens : {false, true}) ASSERT_EQ(orders.time(i, lens) >> k, orders.time(block, lens) >> k) << i;
-      ASSERT_EQ(orders.lens(i) >> k, orders.lens(block) >> k) << i << " at 2^" << k;
-      ASSERT_EQ(orders.light(i) >> k, orders.light(block) >> k) << i << " at 2^" << k;
-      ASSERT_EQ(orders.bsdf(i) >> k, orders.bsdf(block) >> k) << i << " at 2^" << k;
+      for (bool lens : {false, true}) ASSERT_EQ(orders.time_map(lens)(i) >> k, orders.time_map(lens)(block) >> k) << i;
+      ASSERT_EQ(orders.lens_map()(i) >> k, orders.lens_map()(block) >> k) << i << " at 2^" << k;
+      ASSERT_EQ(orders.light_map()(i) >> k, orders.light_map()(block) >> k) << i << " at 2^" << k;
+      ASSERT_EQ(orders.bsdf_map()(i) >> k, orders.bsdf_map()(block) >> k) << i << " at 2^" << k;
     }
   }
   std::set<uint32_t> level;
-  for (uint32_t i = 1u << 12; i < 1u << 13; ++i) level.insert(orders.light(i));
+  for (uint32_t i = 1u << 12; i < 1u << 13; ++i) level.insert(orders.light_map()(i));
   EXPECT_EQ(level.size(), 1u << 12);
   EXPECT_EQ(*level.begin(), 1u << 12);
   EXPECT_EQ(*level.rbegin(), (1u << 13) - 1);
-  EXPECT_EQ(orders.lens(0), 0u);
+  EXPECT_EQ(orders.lens_map()(0), 0u);
 }
 
 // The seed's ranking on a 4D integral, the pixel and lens of a thin-lens camera in miniature:

@@ -6,11 +6,11 @@
 
 #include <tbb/global_control.h>
 
-#include "bench_lane_wavefront.h"
+#include "bench/lane_wavefront.h"
 #include "gltf_builder.h"
-#include "exr_output.h"
-#include "gltf_scene.h"
-#include "renderer.h"
+#include "film/exr_file.h"
+#include "render/gltf_scene.h"
+#include "render/renderer.h"
 #include "sampling.h"
 
 namespace pmj {
@@ -192,17 +192,17 @@ TEST_F(Furnace, ResumedFromTheFileEqualsOneShot) {
   render_pass(s.view(), seq, settings, one_shot, 64);
   render_pass(s.view(), seq, settings, partial, 16);
   std::string exr = (dir.path() / "partial.exr").string();
-  write_exr(exr, partial, {{{"pmjtrace.sequence", "sobol-owen"}}, {{"pmjtrace.spp", 16.0}}});
-  ImageMetadata meta;
-  Film resumed = read_exr_state(exr, meta);
+  RenderMetadata meta;
+  meta.sequence = "sobol-owen", meta.seed = 4, meta.spp = 16;
+  write_exr(exr, partial, meta);
+  RenderFile file = read_exr_state(exr);
+  Film& resumed = file.film;
   ASSERT_EQ(resumed.width, 12);
   ASSERT_EQ(resumed.height, 10);
   EXPECT_TRUE(same_film(resumed, partial));
   render_pass(s.view(), seq, settings, resumed, 48);
   EXPECT_TRUE(same_film(resumed, one_shot));
-  bool found = false;
-  for (const auto& [k, v] : meta.strings) found = found || (k == "pmjtrace.sequence" && v == "sobol-owen");
-  EXPECT_TRUE(found);
+  EXPECT_EQ(file.metadata, meta);
 }
 
 // With the pixel position fixed at the centre, a pixel sees only what lies under its centre:

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "gltf_builder.h"
-#include "gltf_scene.h"
+#include "render/gltf_scene.h"
 
 namespace pmj {
 namespace {

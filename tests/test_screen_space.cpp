@@ -8,7 +8,7 @@
 #include <numbers>
 #include <set>
 
-#include "pixel_radiance.h"
+#include "sampling/pixel_sampler.h"
 #include "stratification.h"
 
 namespace pmj {
@@ -17,20 +17,28 @@ namespace {
 using test::each_cell_holds;
 using test::is_02_net;
 
+// A dimension at a bounce.
+struct Pair {
+  Dimension dimension;
+  uint32_t bounce = 0;
+};
+
+std::ostream& operator<<(std::ostream& out, Pair p) { return out << pair_index(p.dimension, p.bounce); }
+
 template <class S>
-Point2 sample_of(PixelSamples<S>& samples, int x, int y, uint32_t i, uint32_t dimension) {
+Point2 sample_of(PixelSampler<S>& samples, int x, int y, uint32_t i, Pair pair) {
   samples.start_pixel(x, y);
   samples.start(i);
-  return samples.get(dimension);
+  return samples.get(pair.dimension, pair.bounce);
 }
 
 // The first samples of the 16 pixels of a block, in the pixel pair and in a light pair, are a
 // (0,4,2)-net for pmj02 and stratified in the 4x4 grid for pmj, in blocks anywhere.
 TEST(ScreenSpace, BlocksStratifyTheFirstSamplesOfEach4x4Block) {
   auto check = [](const auto& sequence, bool net) {
-    PixelSamples samples(sequence, {PixelSampling::box, Pairing::shuffled, ScreenSpace::blocks});
+    PixelSampler samples(sequence, {PixelSampling::box, Pairing::shuffled, ScreenSpace::blocks});
     for (auto [bx, by] : {std::pair{0, 0}, {12, 4}, {400, 296}})
-      for (uint32_t dimension : {dimensions::pixel, dimensions::light(0), dimensions::bsdf(2)}) {
+      for (Pair dimension : {Pair{Dimension::pixel}, Pair{Dimension::light, 0}, Pair{Dimension::bsdf, 2}}) {
         std::vector<Point2> first;
         for (int y = by; y < by + 4; ++y)
           for (int x = bx; x < bx + 4; ++x) first.push_back(sample_of(samples, x, y, 0, dimension));
@@ -48,9 +56,9 @@ TEST(ScreenSpace, BlocksStratifyTheFirstSamplesOfEach4x4Block) {
 TEST(ScreenSpace, EachPixelKeepsItsOwnNets) {
   Pmj02Sequence pmj02(3);
   for (ScreenSpace screen : {ScreenSpace::blocks, ScreenSpace::blue_noise}) {
-    PixelSamples samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
+    PixelSampler samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
     for (auto [x, y] : {std::pair{0, 0}, {5, 9}, {130, 77}})
-      for (uint32_t dimension : {dimensions::pixel, dimensions::light(1)}) {
+      for (Pair dimension : {Pair{Dimension::pixel}, Pair{Dimension::light, 1}}) {
         std::vector<Point2> points;
         for (uint32_t i = 0; i < 1024; ++i) points.push_back(sample_of(samples, x, y, i, dimension));
         for (uint32_t n = 1; n <= 1024; n *= 2)
@@ -71,8 +79,8 @@ TEST(ScreenSpace, SamplesStayUniformOverSeeds) {
       std::vector<double> counts(16, 0);
       for (uint32_t s = 0; s < seeds; ++s) {
         Pmj02Sequence pmj02(s);
-        PixelSamples samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
-        Point2 p = sample_of(samples, 37, 21, index, dimensions::light(0));
+        PixelSampler samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
+        Point2 p = sample_of(samples, 37, 21, index, Pair{Dimension::light, 0});
         hits += double(p.x) * p.x + double(p.y) * p.y < 2 / std::numbers::pi;
         counts[size_t(int(p.y * 4) * 4 + int(p.x * 4))] += 1;
       }
@@ -127,8 +135,8 @@ TEST(ScreenSpace, TheMaskHoldsEveryRankOnceAsBlueNoise) {
 TEST(ScreenSpace, BlueNoiseFirstSamplesAreBlueAcrossTheScreen) {
   for (ScreenSpace screen : {ScreenSpace::independent, ScreenSpace::blue_noise}) {
     Pmj02Sequence pmj02(11);
-    PixelSamples samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
-    for (uint32_t dimension : {dimensions::pixel, dimensions::light(0)}) {
+    PixelSampler samples(pmj02, {PixelSampling::box, Pairing::shuffled, screen});
+    for (Pair dimension : {Pair{Dimension::pixel}, Pair{Dimension::light, 0}}) {
       std::vector<double> xs, ys;
       for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x) {

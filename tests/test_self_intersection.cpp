@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "hash.h"
-#include "ray_tracer.h"
+#include "samplers/hash.h"
+#include "render/ray_tracer.h"
 
 namespace pmj {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "hash.h"
+#include "samplers/hash.h"
 #include "sampling.h"
 
 namespace pmj {

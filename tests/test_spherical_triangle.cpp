@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "spherical_triangle.h"
+#include "render/spherical_triangle.h"
 
 namespace pmj {
 namespace {

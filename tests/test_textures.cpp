@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "gltf_builder.h"
-#include "gltf_scene.h"
-#include "lights.h"
+#include "render/gltf_scene.h"
+#include "render/lights.h"
 
 namespace pmj {
 namespace {

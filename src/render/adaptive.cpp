@@ -1,4 +1,4 @@
-#include "adaptive.h"
+#include "render/adaptive.h"
 
 #include <algorithm>
 #include <bit>

@@ -35,8 +35,8 @@
 #include <string_view>
 #include <vector>
 
-#include "film.h"
-#include "renderer.h"
+#include "film/film.h"
+#include "render/renderer.h"
 
 namespace pmj {
 

@@ -5,8 +5,8 @@
 
 #include <glm/glm.hpp>
 
-#include "scene.h"
-#include "warps.h"
+#include "render/scene.h"
+#include "render/warps.h"
 
 namespace pmj {
 

@@ -1,4 +1,4 @@
-#include "gltf_scene.h"
+#include "render/gltf_scene.h"
 
 #include <algorithm>
 #include <cstring>

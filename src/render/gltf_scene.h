@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scene.h"
+#include "render/scene.h"
 
 namespace pmj {
 

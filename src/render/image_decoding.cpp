@@ -1,4 +1,4 @@
-#include "image_decoding.h"
+#include "render/image_decoding.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

@@ -2,7 +2,7 @@
 // library: linking OpenImageIO costs every process ~0.18 s at start).
 #pragma once
 
-#include "gltf_scene.h"
+#include "render/gltf_scene.h"
 
 namespace pmj {
 

@@ -11,11 +11,11 @@
 
 #include <glm/glm.hpp>
 
-#include "dimensions.h"
-#include "lights.h"
-#include "ray_tracer.h"
-#include "scene.h"
-#include "warps.h"
+#include "sampling/dimensions.h"
+#include "render/lights.h"
+#include "render/ray_tracer.h"
+#include "render/scene.h"
+#include "render/warps.h"
 
 namespace pmj {
 
@@ -80,7 +80,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
       if (glm::dot(n, n) > 0) ns = glm::normalize(glm::dot(n, facing) < 0 ? -n : n);
     }
     const uint32_t bounce = uint32_t(segments - 1);
-    Point2 choices = samples.get(dimensions::choices(bounce));
+    Point2 choices = samples.get(Dimension::choices, bounce);
     glm::vec3 reflectance = albedo * inv_pi;
 
     // At the last vertex a BSDF direction could only find an emitter, which light sampling
@@ -89,7 +89,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     const bool samples_lights = settings.strategy != LightStrategy::bsdf_only && !view.lights.empty();
     const bool last = segments + 1 == settings.max_segments;
     if (samples_lights) {
-      LightSample light = view.lights.sample(choices.x, samples.get(dimensions::light(bounce)), p, time);
+      LightSample light = view.lights.sample(choices.x, samples.get(Dimension::light, bounce), p, time);
       glm::vec3 to_light = light.position - p;
       float distance2 = glm::dot(to_light, to_light);
       glm::vec3 wi = to_light / std::sqrt(distance2);
@@ -111,7 +111,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
 
     if (last && samples_lights) break;
 
-    glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(samples.get(dimensions::bsdf(bounce))));
+    glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(samples.get(Dimension::bsdf, bounce)));
     float cos_surface = glm::dot(ns, wi);
     if (glm::dot(wi, facing) <= 0 || cos_surface <= 0) break;  // below the true surface
     throughput *= albedo;  // f cos / pdf for a cosine-distributed direction

@@ -1,11 +1,11 @@
-#include "lights.h"
+#include "render/lights.h"
 
 #include <algorithm>
 
 #include <optional>
 
-#include "spherical_triangle.h"
-#include "warps.h"
+#include "render/spherical_triangle.h"
+#include "render/warps.h"
 
 namespace pmj {
 

@@ -13,8 +13,8 @@
 
 #include <glm/glm.hpp>
 
-#include "point.h"
-#include "scene.h"
+#include "samplers/point.h"
+#include "render/scene.h"
 
 namespace pmj {
 

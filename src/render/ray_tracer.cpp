@@ -1,4 +1,4 @@
-#include "ray_tracer.h"
+#include "render/ray_tracer.h"
 
 #include <stdexcept>
 #include <string>

@@ -6,7 +6,7 @@
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
 
-#include "scene.h"
+#include "render/scene.h"
 
 namespace pmj {
 

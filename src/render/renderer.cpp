@@ -1,4 +1,4 @@
-#include "renderer.h"
+#include "render/renderer.h"
 
 #include <algorithm>
 #include <mutex>
@@ -10,7 +10,8 @@
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
-#include "pixel_radiance.h"
+#include "render/sample_radiance.h"
+#include "sampling/pixel_sampler.h"
 
 namespace pmj {
 
@@ -30,10 +31,6 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
                         SampleLayout layout, ClassSplit classes, CountOf count_of) {
   PassStats stats;
   uint64_t drawn = 0;
-  // The classes split the pattern that varies most: the pixel's, or with the pixel fixed the
-  // first light sample's (each pattern shuffles its own index, so one pattern's classes are
-  // not stratified in another's).
-  const uint32_t class_dimension = layout.pixel == PixelSampling::box ? dimensions::pixel : dimensions::light(0);
   const bool moving = view.scene.moving(), lens_drawn = view.scene.camera.aperture_radius > 0;
   std::mutex stats_mutex;
   std::vector<NonFiniteSample> bad_all;
@@ -46,7 +43,7 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
               set_render_float_modes();
               uint64_t non_finite = 0, tile_samples = 0;
               std::vector<NonFiniteSample> bad;
-              PixelSamples<S> samples(seq, layout, lens_drawn);
+              PixelSampler<S> samples(seq, layout, lens_drawn);
               for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
                 for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
                   const uint32_t count = count_of(size_t(y) * film.width + x);
@@ -60,7 +57,7 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
                     samples.start(i);
                     glm::vec3 l = sample_radiance(view, settings, samples, film.width, film.height, x, y, moving,
                                                   layout.pixel);
-                    int c = classes == ClassSplit::even_odd ? int(i & 1) : samples.sample_class(class_dimension);
+                    int c = classes == ClassSplit::even_odd ? int(i & 1) : samples.sample_class();
                     if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z)) {
                       ++non_finite;
                       if (bad.size() < max_logged_non_finite) bad.push_back({x, y, i});
@@ -88,34 +85,6 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
 
 }  // namespace
 
-bool supports_screen_space(const Sequence& sequence, ScreenSpace screen) {
-  return std::visit(
-      [&](const auto& seq) {
-        using S = std::decay_t<decltype(seq)>;
-        if constexpr (requires { S::keeps_dyadic_intervals; })
-          return screen == ScreenSpace::independent || S::keeps_dyadic_intervals;
-        else
-          return screen == ScreenSpace::independent;
-      },
-      sequence);
-}
-
-bool supports_pairing(const Sequence& sequence, Pairing pairing) {
-  return std::visit(
-      [&](const auto& seq) {
-        using S = std::decay_t<decltype(seq)>;
-        if constexpr (OrderedSequence<S>)
-          return pairing != Pairing::stratified || S::keeps_dyadic_intervals;
-        else
-          return pairing == Pairing::shuffled;
-      },
-      sequence);
-}
-
-Pairing default_pairing(const Sequence& sequence) {
-  return supports_pairing(sequence, Pairing::stratified) ? Pairing::stratified : Pairing::shuffled;
-}
-
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings, Film& film,
                       uint32_t count, SampleLayout layout, ClassSplit classes) {
   return render_pixels(view, sequence, settings, film, layout, classes, [count](size_t) { return count; });
@@ -133,7 +102,7 @@ glm::vec3 render_sample(const SceneView& view, const Sequence& sequence, const P
   set_render_float_modes();
   return std::visit(
       [&](const auto& seq) {
-        PixelSamples<std::decay_t<decltype(seq)>> samples(seq, layout, view.scene.camera.aperture_radius > 0);
+        PixelSampler<std::decay_t<decltype(seq)>> samples(seq, layout, view.scene.camera.aperture_radius > 0);
         samples.start_pixel(x, y);
         samples.start(index);
         return sample_radiance(view, settings, samples, width, height, x, y, view.scene.moving(), layout.pixel);

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "film.h"
-#include "integrator.h"
-#include "pixel_radiance.h"
-#include "sequence.h"
+#include "film/film.h"
+#include "render/integrator.h"
+#include "sampling/sample_layout.h"
+#include "samplers/sequence.h"
 
 namespace pmj {
 

@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-#include "texture.h"
+#include "render/texture.h"
 
 namespace pmj {
 

@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-#include "point.h"
+#include "samplers/point.h"
 
 namespace pmj {
 

@@ -1,0 +1,22 @@
+// `pmjtrace bench-render`: the renderer's speed against raw Embree rays and bare path
+// tracers on one scene, printed as a report.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pmj {
+
+struct RenderBenchOptions {
+  std::string scene;
+  int width = 1024, height = 1024;
+  uint32_t spp = 1;  // per renderer pass
+  int threads = 0;   // 0: all cores
+  double seconds = 0.5;  // minimum per timing
+  std::vector<std::string> sequences;  // whose share of render time drawing samples is measured
+};
+
+void run_render_bench(const RenderBenchOptions& options);
+
+}  // namespace pmj

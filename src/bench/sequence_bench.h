@@ -1,0 +1,13 @@
+// `pmjtrace bench`: every sequence's single-thread generation and random-access draw rates,
+// against `random`'s, printed as a table.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pmj {
+
+// `sequences` empty: all of them. `seconds`: the least time per measurement.
+void run_sequence_bench(const std::vector<std::string>& sequences, double seconds);
+
+}  // namespace pmj

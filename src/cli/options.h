@@ -1,0 +1,36 @@
+// What the commands share: option validators and parsers, and the exit status a command
+// can ask for.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include <CLI/CLI.hpp>
+
+namespace pmj {
+
+// Thrown by a command to end the program with `status` after it has finished cleanly
+// (an interrupted render exits with 130, as shells expect after SIGINT).
+struct ExitStatus {
+  int status;
+};
+
+// A validator accepting the registered sequence names.
+CLI::Validator sequence_validator();
+// "WIDTHxHEIGHT" with both in 1..16384; throws naming --res otherwise.
+std::pair<int, int> parse_resolution(const std::string& text);
+
+// A validator for sample counts that keep the two classes equal: multiples of 4.
+CLI::Validator multiple_of_four_validator();
+
+// --min-spp, --adaptive-pool and --adaptive-rule, shared by the commands that sample
+// adaptively.
+// `pool_radius` stays empty unless given: each rule has its own (default_pool_radius).
+void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule);
+
+// A validator for seeds: non-negative integers (CLI11 would wrap "-3" around silently).
+CLI::Validator seed_validator();
+
+}  // namespace pmj

@@ -1,0 +1,373 @@
+// `pmjtrace render`: progressive path tracing of a glTF scene into a multi-layer EXR.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <unistd.h>
+
+#include <tbb/global_control.h>
+
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "render/adaptive.h"
+#include "film/exr_file.h"
+#include "render/gltf_scene.h"
+#include "render/image_decoding.h"
+#include "film/png_preview.h"
+#include "render/renderer.h"
+#include "sampling/sequence_traits.h"
+
+namespace pmj {
+
+namespace {
+
+struct RenderOptions {
+  std::string scene = PMJTRACE_DEFAULT_SCENE;
+  uint32_t spp = 64;
+  uint32_t pass_spp = 0;  // 0: doubling passes
+  std::string sequence = "pmj02";
+  uint64_t seed = 1;
+  std::string resolution = "512x512";  // without --res: 512 high, the camera's aspect wide
+  int max_depth = 5;
+  int roulette_depth = 3;
+  std::string strategy = "mis";
+  int threads = 0;
+  std::string output = "render.exr";
+  std::string png;
+  float exposure = 0.0f;
+  double time_limit = 0.0;
+  std::string camera;
+  std::string debug_sample;
+  std::string resume;
+  std::string shutter;
+  bool fixed_pixel = false;
+  std::string pairing;  // empty: the sequence's default_pairing
+  std::string screen_space = "independent";
+  double adaptive = 0;  // the threshold; 0: uniform sampling
+  uint32_t min_spp = 16;
+  uint32_t max_spp = 0;  // 0: --spp
+  std::optional<int> adaptive_pool;
+  std::string adaptive_rule = "relative";
+  std::string png_spp;
+  bool even_odd_classes = false;
+  // Which options the user gave, for checking them against a resumed file.
+  bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false, gave_pairing = false,
+       gave_screen_space = false, gave_adaptive_rule = false;
+};
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted = true; }
+
+
+// A bar redrawn in place on a terminal; one plain line per pass otherwise (logs, pipes).
+// `converged` < 0: uniform sampling, where every pixel has `done` samples.
+void report_progress(bool terminal, int pass, uint32_t done, uint32_t total, double rate, double eta,
+                     double converged) {
+  if (converged >= 0) {
+    std::fprintf(stderr, "%spass %d: %.1f%% of pixels converged, at most %u/%u spp, %.2f Msamples/s   %s",
+                 terminal ? "\r" : "", pass, 100 * converged, done, total, rate * 1e-6, terminal ? "" : "\n");
+    return;
+  }
+  if (!terminal) {
+    std::fprintf(stderr, "pass %d: %u/%u spp, %.2f Msamples/s, ETA %.1f s\n", pass, done, total, rate * 1e-6, eta);
+    return;
+  }
+  constexpr int width = 30;
+  int filled = int(double(width) * done / total);
+  std::string bar(size_t(filled), '#');
+  bar.resize(width, '.');
+  std::fprintf(stderr, "\r[%s] pass %d, %u/%u spp, %.2f Msamples/s, ETA %.1f s   ", bar.c_str(), pass, done, total,
+               rate * 1e-6, eta);
+}
+
+LightStrategy parse_strategy(const std::string& s) {
+  if (s == "mis") return LightStrategy::mis;
+  if (s == "light") return LightStrategy::light_only;
+  return LightStrategy::bsdf_only;
+}
+
+struct Resumed {
+  Film film;
+  double seconds;  // render time so far
+};
+
+// The film of a resumed render, with the options it was made with taken over (and those the
+// user gave checked against them).
+Resumed resume_film(RenderOptions& o) {
+  RenderFile file = read_exr_state(o.resume);
+  const RenderMetadata& stored = file.metadata;
+  auto adopt = [&](std::string& option, bool given, const char* name, std::string_view value) {
+    if (given && option != value)
+      throw std::runtime_error("--" + std::string(name) + " " + option + " differs from the " + std::string(value) +
+                               " stored in " + o.resume);
+    option = value;
+  };
+  adopt(o.sequence, o.gave_sequence, "sequence", stored.sequence);
+  std::string seed = std::to_string(o.seed);
+  adopt(seed, o.gave_seed, "seed", std::to_string(stored.seed));
+  o.seed = stored.seed;
+  adopt(o.resolution, o.gave_resolution, "res", std::to_string(file.film.width) + "x" + std::to_string(file.film.height));
+  std::string pixel = o.fixed_pixel ? "centre" : "box";
+  adopt(pixel, o.fixed_pixel, "fixed-pixel: pixel sampling", pixel_sampling_name(stored.layout.pixel));
+  o.fixed_pixel = stored.layout.pixel == PixelSampling::centre;
+  if (stored.adaptive) adopt(o.adaptive_rule, o.gave_adaptive_rule, "adaptive-rule", stored.adaptive->rule);
+  adopt(o.pairing, o.gave_pairing, "pairing", pairing_name(stored.layout.pairing));
+  adopt(o.screen_space, o.gave_screen_space, "screen-space", screen_space_name(stored.layout.screen));
+  if (stored.scene != o.scene)
+    std::fprintf(stderr, "pmjtrace: warning: %s was rendered from %s, not %s\n", o.resume.c_str(), stored.scene.c_str(),
+                 o.scene.c_str());
+  if (!o.gave_output) o.output = o.resume;
+  // Adaptive sampling leaves pixels at different counts; a uniform render must not.
+  if (o.adaptive == 0)
+    for (const auto& p : file.film.pixels)
+      if (p.next != file.film.pixels.front().next)
+        throw std::runtime_error(o.resume + ": cannot resume: pixels hold different sample counts (an adaptive "
+                                 "render: resume it with --adaptive)");
+  return {std::move(file.film), stored.render_seconds};
+}
+
+Scene load_scene(const RenderOptions& o) {
+  SceneLoadOptions load_options;
+  load_options.camera = o.camera;
+  load_options.decode_image = decode_image_with_oiio;
+  if (!o.shutter.empty()) {
+    float open, close;
+    char end;
+    if (std::sscanf(o.shutter.c_str(), "%f,%f%c", &open, &close, &end) != 2 || !std::isfinite(open) ||
+        !std::isfinite(close) || close < open)
+      throw std::runtime_error("--shutter: expected OPEN,CLOSE with OPEN <= CLOSE, got '" + o.shutter + "'");
+    load_options.shutter = std::pair{open, close};
+  }
+  std::vector<std::string> warnings;
+  auto print_warnings = [&] {
+    for (const auto& w : warnings) std::fprintf(stderr, "pmjtrace: warning: %s\n", w.c_str());
+  };
+  try {
+    Scene scene = load_gltf_scene(o.scene, load_options, warnings);
+    print_warnings();
+    return scene;
+  } catch (const SceneError&) {
+    print_warnings();  // they may say why the scene could not be used
+    throw;
+  }
+}
+
+SampleLayout sample_layout(const RenderOptions& o) {
+  return {o.fixed_pixel ? PixelSampling::centre : PixelSampling::box, *parse_pairing(o.pairing),
+          *parse_screen_space(o.screen_space)};
+}
+
+void debug_sample(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
+                  const PathSettings& settings, int width, int height) {
+  int x, y;
+  unsigned index;
+  if (std::sscanf(o.debug_sample.c_str(), "%d,%d,%u", &x, &y, &index) != 3 || x < 0 || y < 0 || x >= width ||
+      y >= height)
+    throw std::runtime_error("--debug-sample: expected x,y,i inside the image, got '" + o.debug_sample + "'");
+  glm::vec3 l = render_sample(view, sequence, settings, width, height, x, y, index, sample_layout(o));
+  std::printf("pixel (%d, %d) sample %u: %.9g %.9g %.9g\n", x, y, index, l.x, l.y, l.z);
+}
+
+// Passes until o.spp (or, adaptively, until every pixel converges), writing the EXR (and
+// PNGs) after each pass, or after a later one when passes are short, and after the last;
+// the film may hold samples already.
+void render_progressively(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
+                          const PathSettings& settings, Film& film, double seconds_before) {
+  const bool adaptive = o.adaptive > 0;
+  const AdaptiveRule rule = *parse_adaptive_rule(o.adaptive_rule);
+  const AdaptiveSettings adaptive_settings{o.adaptive, o.min_spp, o.max_spp ? o.max_spp : o.spp,
+                                           o.adaptive_pool.value_or(default_pool_radius(rule)), rule};
+  const uint32_t target = adaptive ? adaptive_settings.max_spp : o.spp;
+  auto most_samples = [&] {
+    uint32_t n = 0;
+    for (const auto& p : film.pixels) n = std::max(n, p.next);
+    return n;
+  };
+  if (!adaptive && most_samples() >= o.spp) {
+    std::fprintf(stderr, "pmjtrace: %s already holds %u spp; nothing to do (raise --spp)\n", o.resume.c_str(),
+                 most_samples());
+    return;
+  }
+  std::signal(SIGINT, on_interrupt);
+  const bool terminal = isatty(fileno(stderr));
+  const double pixels = double(film.width) * film.height;
+  auto start = std::chrono::steady_clock::now();
+  uint64_t non_finite = 0, samples = 0;
+  std::vector<float> errors;
+  bool unsaved = false;
+  double saved_at = 0, save_seconds = 0;
+  auto save = [&](double seconds) {
+    const auto save_start = std::chrono::steady_clock::now();
+    RenderMetadata meta{.sequence = o.sequence,
+                        .seed = o.seed,
+                        .scene = o.scene,
+                        .layout = sample_layout(o),
+                        .spp = double(most_samples()),
+                        .render_seconds = seconds_before + seconds,
+                        .shutter_open = view.scene.shutter_open,
+                        .shutter_close = view.scene.shutter_close,
+                        .adaptive = std::nullopt};
+    if (adaptive) meta.adaptive = RenderMetadata::Adaptive{o.adaptive, o.adaptive_rule, double(film.samples()) / pixels};
+    write_exr(o.output, film, meta, errors);
+    if (!o.png.empty()) write_png_preview(o.png, film, o.exposure);
+    if (!o.png_spp.empty()) write_spp_heat_map(o.png_spp, film);
+    save_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - save_start).count();
+    saved_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    unsaved = false;
+  };
+  for (int pass = 0; !interrupted; ++pass) {
+    PassStats stats;
+    double converged = -1;
+    if (adaptive) {
+      stats = adaptive_pass(view, sequence, settings, film, adaptive_settings, sample_layout(o), errors);
+      if (stats.samples == 0) break;
+      converged = double(std::count_if(errors.begin(), errors.end(), [&](float e) { return e < o.adaptive; })) /
+                  double(errors.size());
+    } else {
+      const uint32_t done = most_samples();
+      if (done >= o.spp) break;
+      uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done);
+      stats = render_pass(view, sequence, settings, film, std::min(count, o.spp - done), sample_layout(o),
+                          o.even_odd_classes ? ClassSplit::even_odd : ClassSplit::sequence);
+    }
+    samples += stats.samples;
+    non_finite += stats.non_finite;
+    for (const auto& b : stats.first_non_finite)
+      std::fprintf(stderr, "pmjtrace: warning: non-finite radiance at pixel (%d, %d) sample %u "
+                   "(replay with --debug-sample %d,%d,%u)\n", b.x, b.y, b.index, b.x, b.y, b.index);
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const uint32_t done = most_samples();
+    unsaved = true;
+    // Short passes (adaptive ones) would spend most of their time compressing the EXR: save
+    // once the time since the last save is ten times what that save took, and always at the end.
+    if (seconds - saved_at >= 10 * save_seconds) save(seconds);
+    double rate = double(samples) / seconds;
+    report_progress(terminal, pass + 1, done, target, rate, (target - done) * pixels / rate, converged);
+    if (o.time_limit > 0 && seconds >= o.time_limit) break;
+  }
+  if (unsaved) save(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (terminal) std::fprintf(stderr, "\n");
+  if (non_finite)
+    std::fprintf(stderr, "pmjtrace: warning: %llu non-finite samples were not accumulated\n",
+                 (unsigned long long)non_finite);
+  if (interrupted) {
+    std::fprintf(stderr, "pmjtrace: interrupted; %s holds %u spp\n", o.output.c_str(), most_samples());
+    throw ExitStatus{130};
+  }
+}
+
+void run_render(RenderOptions o) {
+  std::optional<Resumed> resumed;
+  if (!o.resume.empty()) resumed.emplace(resume_film(o));
+  auto [width, height] = parse_resolution(o.resolution);  // checked before the scene loads
+  Scene scene = load_scene(o);
+  if (!o.gave_resolution && !resumed && scene.camera.aspect > 0) {
+    height = 512;
+    width = std::clamp(int(std::lround(512 * scene.camera.aspect)), 1, 16384);
+  }
+  Sequence sequence = make_sequence(o.sequence, o.seed);
+  if (o.pairing.empty()) o.pairing = pairing_name(default_pairing(sequence));
+  const SampleLayout layout = sample_layout(o);
+  if (!supports_pairing(sequence, layout.pairing))
+    throw std::runtime_error("--pairing " + o.pairing + ": " + o.sequence + " cannot be paired so (naive: " +
+                             sequences_supporting(Pairing::naive) +
+                             "; stratified: " + sequences_supporting(Pairing::stratified) + ")");
+  if (!supports_screen_space(sequence, layout.screen))
+    throw std::runtime_error("--screen-space " + o.screen_space + ": " + o.sequence +
+                             " loses its strata under a digit xor (use " + sequences_supporting(layout.screen) + ")");
+  PathSettings settings{o.max_depth, o.roulette_depth, parse_strategy(o.strategy)};
+  std::unique_ptr<tbb::global_control> limit;
+  if (o.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+  RayTracer tracer(scene);
+  Lights lights(scene);
+  SceneView view{scene, tracer, lights};
+  if (!o.debug_sample.empty()) return debug_sample(o, view, sequence, settings, width, height);
+  Film film = resumed ? std::move(resumed->film) : Film(width, height);
+  render_progressively(o, view, sequence, settings, film, resumed ? resumed->seconds : 0);
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  auto* cmd = app.add_subcommand("render", "Render a glTF scene progressively into a multi-layer EXR");
+  cmd->add_option("scene", o->scene, "glTF scene (.gltf or .glb); default: the shipped Cornell box")
+      ->capture_default_str();
+  cmd->add_option("--spp", o->spp, "Samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
+  cmd->add_option("--pass-spp", o->pass_spp, "Samples per pass (default: doubling passes 1, 1, 2, 4, ...)")
+      ->check(CLI::Range(1u, 1u << 24));
+  cmd->add_option("--sequence", o->sequence, "Sample sequence")->check(sequence_validator())->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Sequence seed")->check(seed_validator())->capture_default_str();
+  cmd->add_option("--res", o->resolution, "Image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--max-depth", o->max_depth, "Maximum path segments (1: emitters seen directly)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--roulette-depth", o->roulette_depth, "Russian roulette after this many segments (0: off)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  cmd->add_option("--strategy", o->strategy, "Light transport: mis, light (next-event only) or bsdf")
+      ->check(CLI::IsMember({"mis", "light", "bsdf"}))->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("-o,--output", o->output, "Output EXR")->capture_default_str();
+  cmd->add_option("--png", o->png, "Also write an sRGB PNG preview");
+  cmd->add_option("--exposure", o->exposure, "Exposure of the PNG preview, in stops")->check(CLI::Range(-30.0f, 30.0f));
+  cmd->add_option("--time-limit", o->time_limit, "Stop after the pass that passes this many seconds")
+      ->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--camera", o->camera, "Camera node or camera name (default: the first)");
+  cmd->add_option("--shutter", o->shutter,
+                  "Shutter interval OPEN,CLOSE in animation seconds (default: the camera node's "
+                  "extras.shutter, or none)");
+  cmd->add_option("--debug-sample", o->debug_sample, "Print the radiance of one sample: x,y,i");
+  cmd->add_flag("--fixed-pixel", o->fixed_pixel,
+                "Sample every pixel at its centre: only the lens, time, light and BSDF dimensions vary");
+  cmd->add_option("--pairing", o->pairing,
+                  "How the pixel's pattern combines with the lens, time, first light point and first BSDF "
+                  "direction: naive (each in the sequence's order: correlated), shuffled (each order "
+                  "shuffled), stratified (orders chosen so that every power-of-two prefix, and every aligned "
+                  "block, is stratified in 4D, 3D or 5D). Default: stratified for sobol-xor, sobol-owen "
+                  "and pmj02, shuffled for the others")
+      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
+  cmd->add_option("--screen-space", o->screen_space,
+                  "How pixels' first samples relate across the screen: independent, blocks (stratified over "
+                  "each 4x4 block of pixels) or blue-noise (placed by a blue-noise mask, for blue-noise error)")
+      ->check(CLI::IsMember({"independent", "blocks", "blue-noise"}))
+      ->capture_default_str();
+  cmd->add_option("--adaptive", o->adaptive,
+                  "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "
+                  "over the square root of brightness, as Cycles' noise threshold below 1) falls below this")
+      ->check(CLI::Range(1e-9, 1e9));
+  cmd->add_option("--max-spp", o->max_spp, "Adaptive: most samples a pixel gets (default: --spp)")
+      ->check(CLI::Range(4u, 1u << 24));
+  add_adaptive_options(*cmd, o->min_spp, o->adaptive_pool, o->adaptive_rule);
+  cmd->add_option("--png-spp", o->png_spp, "Also write a heat map of the sample counts as PNG");
+  cmd->add_flag("--even-odd-classes", o->even_odd_classes,
+                "Split the A and B layers by index parity instead of the sequence's class rule (to compare the "
+                "two as error estimates; not with --adaptive)");
+  cmd->add_option("--resume", o->resume,
+                  "Continue the render stored in this EXR (its sequence, seed and size; written back "
+                  "to it unless -o is given)");
+  cmd->callback([o, cmd] {
+    RenderOptions options = *o;
+    options.gave_sequence = cmd->count("--sequence") > 0;
+    options.gave_seed = cmd->count("--seed") > 0;
+    options.gave_resolution = cmd->count("--res") > 0;
+    options.gave_output = cmd->count("--output") > 0;
+    options.gave_pairing = cmd->count("--pairing") > 0;
+    options.gave_screen_space = cmd->count("--screen-space") > 0;
+    options.gave_adaptive_rule = cmd->count("--adaptive-rule") > 0;
+    const bool adaptive_options = cmd->count("--min-spp") || cmd->count("--max-spp") || cmd->count("--adaptive-pool") ||
+                                  cmd->count("--adaptive-rule");
+    if (options.even_odd_classes && options.adaptive > 0)
+      throw std::runtime_error("--even-odd-classes cannot be combined with --adaptive");
+    if (adaptive_options && options.adaptive == 0)
+      throw std::runtime_error("--min-spp, --max-spp, --adaptive-pool and --adaptive-rule need --adaptive");
+    if (options.adaptive > 0 && options.min_spp > (options.max_spp ? options.max_spp : options.spp))
+      throw std::runtime_error("--min-spp " + std::to_string(options.min_spp) + " exceeds the most samples a pixel gets");
+    run_render(std::move(options));
+  });
+}
+
+}  // namespace pmj

@@ -1,0 +1,125 @@
+#include "film/metadata.h"
+
+#include <charconv>
+#include <stdexcept>
+
+#include <ImfDoubleAttribute.h>
+#include <ImfHeader.h>
+#include <ImfStringAttribute.h>
+
+namespace pmj {
+
+namespace {
+
+// Every key, once.
+namespace key {
+constexpr const char* sequence = "pmjtrace.sequence";
+constexpr const char* seed = "pmjtrace.seed";
+constexpr const char* scene = "pmjtrace.scene";
+constexpr const char* pixel_sampling = "pmjtrace.pixelSampling";
+constexpr const char* pairing = "pmjtrace.pairing";
+constexpr const char* screen_space = "pmjtrace.screenSpace";
+constexpr const char* spp = "pmjtrace.spp";
+constexpr const char* render_seconds = "pmjtrace.renderTimeSeconds";
+constexpr const char* shutter_open = "pmjtrace.shutterOpen";
+constexpr const char* shutter_close = "pmjtrace.shutterClose";
+constexpr const char* adaptive_threshold = "pmjtrace.adaptiveThreshold";
+constexpr const char* adaptive_rule = "pmjtrace.adaptiveRule";
+constexpr const char* mean_spp = "pmjtrace.meanSpp";
+}  // namespace key
+
+void put(Imf::Header& header, const char* key, const std::string& value) {
+  header.insert(key, Imf::StringAttribute(value));
+}
+void put(Imf::Header& header, const char* key, std::string_view value) { put(header, key, std::string(value)); }
+void put(Imf::Header& header, const char* key, double value) { header.insert(key, Imf::DoubleAttribute(value)); }
+
+class Reader {
+ public:
+  explicit Reader(const Imf::Header& header) : header_(header) {}
+
+  const std::string* text(const char* key) const {
+    const auto* a = header_.findTypedAttribute<Imf::StringAttribute>(key);
+    return a ? &a->value() : nullptr;
+  }
+  const std::string& required_text(const char* key) const {
+    if (const std::string* t = text(key)) return *t;
+    throw missing(key);
+  }
+  std::optional<double> number(const char* key) const {
+    const auto* a = header_.findTypedAttribute<Imf::DoubleAttribute>(key);
+    return a ? std::optional(a->value()) : std::nullopt;
+  }
+  double required_number(const char* key) const {
+    if (auto n = number(key)) return *n;
+    throw missing(key);
+  }
+  // A name that `parse` turns into a value, or `fallback` where the key is absent.
+  template <class T, class Parse>
+  T parsed(const char* key, Parse parse, std::optional<T> fallback) const {
+    const std::string* t = text(key);
+    if (!t && fallback) return *fallback;
+    if (!t) throw missing(key);
+    if (auto value = parse(*t)) return *value;
+    throw malformed(key, *t);
+  }
+  std::runtime_error malformed(const char* key, const std::string& value) const {
+    return std::runtime_error("the attribute '" + std::string(key) + "' holds '" + value + "', which pmjtrace does not know");
+  }
+
+ private:
+  std::runtime_error missing(const char* key) const {
+    return std::runtime_error("no '" + std::string(key) + "' attribute (not written by pmjtrace render)");
+  }
+  const Imf::Header& header_;
+};
+
+std::optional<uint64_t> parse_seed(const std::string& text) {
+  uint64_t value;
+  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+}  // namespace
+
+void write_metadata(const RenderMetadata& m, Imf::Header& header) {
+  put(header, key::sequence, m.sequence);
+  put(header, key::seed, std::to_string(m.seed));
+  put(header, key::scene, m.scene);
+  put(header, key::pixel_sampling, pixel_sampling_name(m.layout.pixel));
+  put(header, key::pairing, pairing_name(m.layout.pairing));
+  put(header, key::screen_space, screen_space_name(m.layout.screen));
+  put(header, key::spp, m.spp);
+  put(header, key::render_seconds, m.render_seconds);
+  put(header, key::shutter_open, m.shutter_open);
+  put(header, key::shutter_close, m.shutter_close);
+  if (m.adaptive) {
+    put(header, key::adaptive_threshold, m.adaptive->threshold);
+    put(header, key::adaptive_rule, m.adaptive->rule);
+    put(header, key::mean_spp, m.adaptive->mean_spp);
+  }
+}
+
+RenderMetadata read_metadata(const Imf::Header& header) {
+  const Reader r(header);
+  RenderMetadata m;
+  m.sequence = r.required_text(key::sequence);
+  m.seed = r.parsed<uint64_t>(key::seed, parse_seed, std::nullopt);
+  m.scene = r.required_text(key::scene);
+  m.layout.pixel = r.parsed<PixelSampling>(key::pixel_sampling, parse_pixel_sampling, std::nullopt);
+  m.layout.pairing = r.parsed<Pairing>(key::pairing, parse_pairing, Pairing::shuffled);
+  m.layout.screen = r.parsed<ScreenSpace>(key::screen_space, parse_screen_space, ScreenSpace::independent);
+  m.spp = r.required_number(key::spp);
+  m.render_seconds = r.number(key::render_seconds).value_or(0.0);
+  m.shutter_open = r.number(key::shutter_open).value_or(0.0);
+  m.shutter_close = r.number(key::shutter_close).value_or(0.0);
+  if (auto threshold = r.number(key::adaptive_threshold)) {
+    // Files from before the least-squares rule was offered used the relative one.
+    const std::string* rule = r.text(key::adaptive_rule);
+    m.adaptive = RenderMetadata::Adaptive{*threshold, rule ? *rule : "relative", r.number(key::mean_spp).value_or(0.0)};
+  }
+  return m;
+}
+
+}  // namespace pmj

@@ -1,0 +1,42 @@
+// What a render was made with, as the pmjtrace.* attributes of its EXR: written and read
+// in one place, so that every key has one spelling and one type.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <ImfForward.h>
+
+#include "sampling/sample_layout.h"
+
+namespace pmj {
+
+struct RenderMetadata {
+  std::string sequence;        // pmjtrace.sequence
+  uint64_t seed = 1;           // pmjtrace.seed, as text: a double cannot hold every seed
+  std::string scene;           // pmjtrace.scene: the file as given
+  SampleLayout layout;         // pmjtrace.pixelSampling, .pairing, .screenSpace
+  double spp = 0;              // pmjtrace.spp: the most samples any pixel holds
+  double render_seconds = 0;   // pmjtrace.renderTimeSeconds, over every resumed run
+  double shutter_open = 0, shutter_close = 0;  // pmjtrace.shutterOpen, .shutterClose
+
+  struct Adaptive {
+    double threshold = 0;  // pmjtrace.adaptiveThreshold
+    std::string rule;      // pmjtrace.adaptiveRule: relative or least-squares
+    double mean_spp = 0;   // pmjtrace.meanSpp
+    bool operator==(const Adaptive&) const = default;
+  };
+  std::optional<Adaptive> adaptive;  // adaptive renders only
+
+  bool operator==(const RenderMetadata&) const = default;
+};
+
+void write_metadata(const RenderMetadata& metadata, Imf::Header& header);
+
+// Throws std::runtime_error naming the attribute that is missing or malformed. Files from
+// before pairings and screen-space modes were offered hold shuffled samples, independent
+// across the screen.
+RenderMetadata read_metadata(const Imf::Header& header);
+
+}  // namespace pmj
