@@ -18,25 +18,16 @@ Usage:
 """
 
 import argparse
-import csv
-import json
 import math
 import subprocess
 import sys
 from pathlib import Path
 
-from script_support import DEFAULT_PMJTRACE, Failure, compare_flags, int_at_least, run_pmjtrace
+from script_support import (REPOSITORY, Failure, add_pmjtrace_argument, int_at_least, interpolate_log_log,
+                            load_references, name_list, read_compare_csv, run_compare)
 
-ROOT = Path(__file__).resolve().parent.parent
-REFERENCES = ROOT / "tests" / "references"
 SEQUENCES = "random,halton-owen,sobol-owen,pmj,pmj02"
 SPP = "1,2,4,8,16,32,64,128,256"
-
-
-def read_rows(path):
-    with open(path, newline="") as f:
-        return [{k: (v if k in ("scene", "sequence") else float(v)) for k, v in row.items()}
-                for row in csv.DictReader(f)]
 
 
 def time_to_error(rows, target):
@@ -55,15 +46,6 @@ def time_to_error(rows, target):
     return None
 
 
-def interpolate(points, x):
-    """y at x, log-log between the bracketing (x, y) points, or None outside them."""
-    points = sorted(points)
-    for (x0, y0), (x1, y1) in zip(points, points[1:]):
-        if x0 <= x <= x1:
-            return y0 * (y1 / y0) ** (math.log(x / x0) / math.log(x1 / x0))
-    return None
-
-
 def print_adaptive_table(name, rows):
     """Each adaptive row against its sequence's uniform rows at equal samples and equal CPU time."""
     adaptive = [r for r in rows if "/adaptive=" in r["sequence"]]
@@ -75,8 +57,9 @@ def print_adaptive_table(name, rows):
     for r in adaptive:
         sequence, threshold = r["sequence"].split("/adaptive=")
         uniform = [u for u in rows if u["sequence"] == sequence]
-        by_spp = interpolate([(u["spp"], u["rmse_mean"]) for u in uniform], r["spp"])
-        by_time = interpolate([(u["cpu_seconds_mean"], u["rmse_mean"]) for u in uniform], r["cpu_seconds_mean"])
+        by_spp = interpolate_log_log([(u["spp"], u["rmse_mean"]) for u in uniform], r["spp"])
+        by_time = interpolate_log_log([(u["cpu_seconds_mean"], u["rmse_mean"]) for u in uniform],
+                                      r["cpu_seconds_mean"])
         cell = lambda v: "outside the uniform runs" if v is None else f"{r['rmse_mean'] / v:.2f}"
         print(f"| {sequence} | {threshold} | {r['spp']:.1f} | {r['rmse_mean']:.3g} | {cell(by_spp)} | {cell(by_time)} |")
 
@@ -103,38 +86,32 @@ def print_table(name, rows, target):
 
 
 def main(argv):
+    references = load_references()
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("-o", "--output-dir", type=Path, required=True)
-    parser.add_argument("--only", help="comma-separated reference names (default: all)")
+    parser.add_argument("--only", type=name_list(references, "reference"), default=list(references),
+                        help="comma-separated reference names (default: all)")
     parser.add_argument("--sequences", default=SEQUENCES)
     parser.add_argument("--spp", default=SPP)
     parser.add_argument("--seeds", type=int_at_least(1), default=4)
     parser.add_argument("--adaptive", help="adaptive thresholds for compare --adaptive, comma-separated")
     parser.add_argument("--rmse", type=float, help="the error to reach (default: random's at the largest spp)")
     parser.add_argument("--tables-only", action="store_true", help="tabulate the CSVs already in the directory")
-    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE)
+    add_pmjtrace_argument(parser)
     args = parser.parse_args(argv)
-    records = json.loads((REFERENCES / "references.json").read_text())
-    names = args.only.split(",") if args.only else list(records)
-    for n in names:
-        if n not in records:
-            raise Failure(f"--only: no reference named {n} (known: {', '.join(records)})")
     args.output_dir.mkdir(parents=True, exist_ok=True)
-    for name in names:
+    for name in args.only:
         csv_path = args.output_dir / f"{name}.csv"
         if not args.tables_only:
-            record = records[name]
             print(f"{name}: comparing ...", flush=True)
-            run_pmjtrace(args.pmjtrace, ["compare", str(ROOT / record["scene"]), "--reference",
-                                         str(REFERENCES / f"{name}.exr"), "--sequences", args.sequences,
-                                         "--spp", args.spp, "--seeds", str(args.seeds), "--csv", str(csv_path),
-                                         *compare_flags(record["flags"]),
-                                         *(["--adaptive", args.adaptive] if args.adaptive else [])])
-            subprocess.run([sys.executable, str(ROOT / "scripts" / "plot_compare.py"), str(csv_path), "-o",
+            run_compare(args.pmjtrace, REPOSITORY, name, csv_path,
+                        ["--sequences", args.sequences, "--spp", args.spp, "--seeds", args.seeds,
+                         *(["--adaptive", args.adaptive] if args.adaptive else [])])
+            subprocess.run([sys.executable, str(REPOSITORY / "scripts" / "plot_compare.py"), str(csv_path), "-o",
                             str(args.output_dir)], check=True, stdout=subprocess.DEVNULL)
         if not csv_path.exists():
             raise Failure(f"{csv_path}: no such file (run without --tables-only first)")
-        rows = read_rows(csv_path)
+        rows = read_compare_csv(csv_path)
         print_table(name, rows, args.rmse)
         print_adaptive_table(name, rows)
 

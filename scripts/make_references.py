@@ -23,9 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from script_support import DEFAULT_PMJTRACE, Failure, int_at_least, run_pmjtrace, write_atomically
+from script_support import (REPOSITORY, Failure, add_pmjtrace_argument, int_at_least, name_list,
+                            run_pmjtrace, write_atomically)
 
-ROOT = Path(__file__).resolve().parent.parent
 SEQUENCE, SEED = "pmj02", 1000
 
 # name: scene (relative to the repository), resolution, render flags, what the image is for.
@@ -50,19 +50,14 @@ SCENES = {
 
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--only", help="comma-separated scene names (default: all): " + ", ".join(SCENES))
+    parser.add_argument("--only", type=name_list(SCENES, "scene"), default=list(SCENES),
+                        help="comma-separated scene names (default: all): " + ", ".join(SCENES))
     parser.add_argument("--spp", type=int_at_least(4), default=8192, help="samples per pixel (default: 8192)")
     parser.add_argument("--threads", type=int_at_least(0), default=0, help="render threads (default: all cores)")
-    parser.add_argument("--output-dir", type=Path, default=ROOT / "tests" / "references")
+    parser.add_argument("--output-dir", type=Path, default=REPOSITORY / "tests" / "references")
     parser.add_argument("--keep-renders", type=Path, help="keep the full renders in this directory")
-    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE)
-    args = parser.parse_args(argv)
-    names = args.only.split(",") if args.only else list(SCENES)
-    unknown = [n for n in names if n not in SCENES]
-    if unknown:
-        parser.error(f"--only: unknown scene {unknown[0]} (known: {', '.join(SCENES)})")
-    args.names = names
-    return args
+    add_pmjtrace_argument(parser)
+    return parser.parse_args(argv)
 
 
 def make_reference(args, name, work):
@@ -72,7 +67,7 @@ def make_reference(args, name, work):
     render = ["render", scene, "--res", resolution, "--spp", str(args.spp), "--sequence", SEQUENCE,
               "--seed", str(SEED), "--threads", str(args.threads), "-o", str(full), *flags]
     start = time.monotonic()
-    run_pmjtrace(args.pmjtrace, render, cwd=ROOT)
+    run_pmjtrace(args.pmjtrace, render, cwd=REPOSITORY)
     seconds = time.monotonic() - start
     output = args.output_dir / f"{name}.exr"
     printed = run_pmjtrace(args.pmjtrace, ["reference", str(full), "-o", str(output)])
@@ -111,7 +106,7 @@ def main(argv):
     with tempfile.TemporaryDirectory() as temporary:
         work = args.keep_renders or Path(temporary)
         work.mkdir(parents=True, exist_ok=True)
-        for name in args.names:
+        for name in args.only:
             print(f"{name}: {args.spp} spp ...", flush=True)
             records[name] = make_reference(args, name, work)
             print(f"{name}: {records[name]['seconds']} s, predicted RMSE {records[name]['predicted_rmse']:.3g}",

@@ -29,29 +29,21 @@ Usage:
 
 import argparse
 import math
-import struct
 import sys
-import zlib
 from pathlib import Path
 
 import numpy as np
 
-from make_default_scene import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, TRIANGLES,
-                                lambertian, quads, to_json)
-from script_support import Failure, int_at_least, write_atomically
+from gltf_writer import Document, quads
+from script_support import (REPOSITORY, Failure, add_teapot_resolution_argument, in_repository,
+                            name_list)
 from teapot import tessellate_teapot_with_uvs
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_OUTPUT_DIR = REPO_ROOT / "scenes"
+DEFAULT_OUTPUT_DIR = REPOSITORY / "scenes"
 # Coarser than the default scene's 12, to keep the five scenes small; shading normals hide
 # the facets.
 DEFAULT_TEAPOT_RESOLUTION = 10
 GENERATOR = "scripts/make_scenes.py"
-
-# glTF constants beyond make_default_scene's.
-UNSIGNED_SHORT = 5123
-LINEAR_FILTER = 9729
-REPEAT = 10497
 
 ASPECT = 4.0 / 3.0  # the scenes are framed for 400x300
 YFOV = math.radians(35.0)
@@ -256,21 +248,6 @@ def srgb_bytes(linear):
     return np.round(255.0 * encoded).astype(np.uint8)
 
 
-def png_bytes(rgb):
-    """An 8-bit RGB PNG of the array rgb (height, width, 3) of uint8, row 0 at the top."""
-    height, width, _ = rgb.shape
-
-    def chunk(kind, data):
-        return (struct.pack(">I", len(data)) + kind + data +
-                struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff))
-
-    # Filter type 0 (none) on every row.
-    raw = b"".join(b"\x00" + rgb[y].tobytes() for y in range(height))
-    return (b"\x89PNG\r\n\x1a\n" +
-            chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
-            chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
-
-
 def checker_image():
     """Light and dark checks, CHECKS_S x CHECKS_T of them, each CHECK_TEXELS square."""
     s = np.arange(CHECKS_S * CHECK_TEXELS) // CHECK_TEXELS
@@ -290,139 +267,6 @@ def smooth_image(mean, amplitude):
     waves = (np.sin(two_pi * ss), np.sin(two_pi * tt + 1.0), np.cos(two_pi * (ss + tt)))
     return srgb_bytes(np.stack([m + a * w for m, a, w in zip(mean, amplitude, waves)],
                                axis=-1))
-
-
-# --- the glTF document ---
-
-class Document:
-    """A glTF document and its single binary buffer, built up piece by piece."""
-
-    def __init__(self, scene_name, bin_uri):
-        self.gltf = {
-            "asset": {"version": "2.0", "generator": GENERATOR},
-            "extensionsUsed": ["KHR_materials_emissive_strength"],
-            "scene": 0,
-            "scenes": [{"name": scene_name, "nodes": []}],
-            "nodes": [], "cameras": [], "meshes": [], "materials": [],
-            "textures": [], "images": [], "samplers": [], "animations": [],
-            "accessors": [], "bufferViews": [], "buffers": [],
-        }
-        self.bin_uri = bin_uri
-        self.chunks = []
-        self.offset = 0
-        self.images = {}  # uri -> PNG bytes
-
-    def accessor(self, array, accessor_type, kind, bounds=False):
-        """Appends array as float32 (kind "float"), uint16 or uint32 ("index") data."""
-        g = self.gltf
-        array = np.asarray(array)
-        if kind == "float":
-            data, component, target = array.astype("<f4"), FLOAT, ARRAY_BUFFER
-        elif kind == "index" and array.max() < 65535:
-            data, component, target = array.astype("<u2"), UNSIGNED_SHORT, ELEMENT_ARRAY_BUFFER
-        elif kind == "index":
-            data, component, target = array.astype("<u4"), 5125, ELEMENT_ARRAY_BUFFER
-        else:  # "keys": animation data, a bufferView without a target
-            data, component, target = array.astype("<f4"), FLOAT, None
-        view = {"buffer": 0, "byteOffset": self.offset, "byteLength": data.nbytes}
-        if target is not None:
-            view["target"] = target
-        g["bufferViews"].append(view)
-        accessor = {"bufferView": len(g["bufferViews"]) - 1, "componentType": component,
-                    "count": len(data), "type": accessor_type}
-        if bounds:
-            # The stored values themselves, as the bounds must match the data.
-            flat = data.reshape(len(data), -1)
-            accessor["min"] = [float(x) for x in flat.min(axis=0)]
-            accessor["max"] = [float(x) for x in flat.max(axis=0)]
-        g["accessors"].append(accessor)
-        padding = (-data.nbytes) % 4  # keeps every view 4-byte aligned
-        self.chunks.append(data.tobytes() + b"\0" * padding)
-        self.offset += data.nbytes + padding
-        return len(g["accessors"]) - 1
-
-    def geometry(self, positions, normals, uvs=None):
-        """The attributes of a vertex set, to be shared by primitives."""
-        attributes = {"POSITION": self.accessor(positions, "VEC3", "float", bounds=True),
-                      "NORMAL": self.accessor(normals, "VEC3", "float")}
-        if uvs is not None:
-            attributes["TEXCOORD_0"] = self.accessor(uvs, "VEC2", "float")
-        return attributes
-
-    def indices(self, triangles):
-        return self.accessor(np.asarray(triangles).ravel(), "SCALAR", "index")
-
-    def texture(self, uri, rgb):
-        """A repeating, bilinearly filtered texture of the image rgb stored as uri."""
-        g = self.gltf
-        if not g["samplers"]:
-            g["samplers"].append({"magFilter": LINEAR_FILTER, "minFilter": LINEAR_FILTER,
-                                  "wrapS": REPEAT, "wrapT": REPEAT})
-        self.images[uri] = png_bytes(rgb)
-        g["images"].append({"uri": uri, "mimeType": "image/png"})
-        g["textures"].append({"sampler": 0, "source": len(g["images"]) - 1})
-        return len(g["textures"]) - 1
-
-    def material(self, name, colour, texture=None, emission=None):
-        """A Lambertian material; with emission (colour, strength), a black emitter."""
-        material = lambertian(name, colour if emission is None else (0.0, 0.0, 0.0))
-        if texture is not None:
-            material["pbrMetallicRoughness"]["baseColorTexture"] = {"index": texture}
-        if emission is not None:
-            factor, strength = emission
-            material["emissiveFactor"] = [float(x) for x in factor]
-            material["extensions"] = {"KHR_materials_emissive_strength":
-                                      {"emissiveStrength": float(strength)}}
-        self.gltf["materials"].append(material)
-        return len(self.gltf["materials"]) - 1
-
-    def mesh(self, name, primitives):
-        """A mesh of primitives given as (attributes, indices accessor, material)."""
-        self.gltf["meshes"].append({"name": name, "primitives": [
-            {"attributes": attributes, "indices": indices, "material": material,
-             "mode": TRIANGLES} for attributes, indices, material in primitives]})
-        return len(self.gltf["meshes"]) - 1
-
-    def node(self, node):
-        """A root node of the scene."""
-        self.gltf["nodes"].append(node)
-        self.gltf["scenes"][0]["nodes"].append(len(self.gltf["nodes"]) - 1)
-        return len(self.gltf["nodes"]) - 1
-
-    def camera(self, eye, target, extras):
-        self.gltf["cameras"].append({"name": "camera", "type": "perspective",
-                                     "perspective": {"yfov": YFOV, "aspectRatio": ASPECT,
-                                                     "znear": 0.01, "zfar": 1000.0}})
-        self.node({"name": "camera", "camera": len(self.gltf["cameras"]) - 1,
-                   "translation": [float(x) for x in eye], "rotation": look_at(eye, target),
-                   "extras": extras})
-
-    def quad_light(self, name, corners, colour, strength):
-        """An emissive quad (or several), one-sided, its front given by the winding."""
-        positions, normals, triangles = quads(*corners)
-        material = self.material(name, None, emission=(colour, strength))
-        mesh = self.mesh(name, [(self.geometry(positions, normals), self.indices(triangles),
-                                 material)])
-        return self.node({"name": name, "mesh": mesh})
-
-    def translation_animation(self, name, node, times, translations):
-        """A LINEAR translation channel of node through the keys (times, translations)."""
-        g = self.gltf
-        inputs = self.accessor(np.asarray(times, dtype=np.float64), "SCALAR", "keys",
-                               bounds=True)
-        outputs = self.accessor(np.asarray(translations, dtype=np.float64), "VEC3", "keys")
-        g["animations"].append({"name": name,
-                                "samplers": [{"input": inputs, "output": outputs,
-                                              "interpolation": "LINEAR"}],
-                                "channels": [{"sampler": 0,
-                                              "target": {"node": node,
-                                                         "path": "translation"}}]})
-
-    def finish(self):
-        """The JSON text (without empty lists) and the buffer bytes."""
-        self.gltf["buffers"].append({"byteLength": self.offset, "uri": self.bin_uri})
-        gltf = {k: v for k, v in self.gltf.items() if v != []}
-        return to_json(gltf), b"".join(self.chunks)
 
 
 # --- the scenes ---
@@ -460,10 +304,14 @@ def add_lights(doc, lights):
                        (1.0, 1.0, 1.0), strength)
 
 
+def add_camera(doc, eye, target, extras):
+    doc.camera("camera", YFOV, ASPECT, eye, look_at(eye, target), extras)
+
+
 def teapots_camera(doc):
     forward, _, _ = camera_axes(TEAPOTS_CAMERA_EYE, TEAPOTS_CAMERA_TARGET)
     focus = float(np.dot(np.subtract(TEAPOTS_CAMERA_TARGET, TEAPOTS_CAMERA_EYE), forward))
-    doc.camera(TEAPOTS_CAMERA_EYE, TEAPOTS_CAMERA_TARGET,
+    add_camera(doc, TEAPOTS_CAMERA_EYE, TEAPOTS_CAMERA_TARGET,
                {"aperture_radius": 0.0, "focus_distance": focus})
 
 
@@ -490,8 +338,7 @@ def teapots_textured(doc, teapot, prefix):
                                                      SMOOTH_GROUND_PERIOD)
     ground_texture = doc.texture(f"{prefix}-ground.png", smooth_image(*SMOOTH_GROUND))
     material = doc.material("ground textured", (1.0, 1.0, 1.0), ground_texture)
-    doc.node({"name": "ground", "mesh": doc.mesh("ground", [
-        (doc.geometry(positions, normals, uvs), doc.indices(triangles), material)])})
+    doc.mesh_node("ground", material, positions, normals, triangles, uvs)
     add_lights(doc, [KEY_LIGHT, FILL_LIGHT])
     teapots_camera(doc)
 
@@ -500,9 +347,7 @@ def teapots_arealight(doc, teapot, prefix):
     materials = [doc.material(f"teapot {k + 1}", tint) for k, tint in enumerate(TEAPOT_TINTS)]
     add_teapots(doc, teapot, materials, TEAPOT_LAYOUT, with_uvs=False)
     positions, normals, _, triangles = ground_quad(GROUND_HALF_WIDTH, GROUND_Z)
-    doc.node({"name": "ground", "mesh": doc.mesh("ground", [
-        (doc.geometry(positions, normals), doc.indices(triangles),
-         doc.material("ground", GROUND_LIGHT))])})
+    doc.mesh_node("ground", doc.material("ground", GROUND_LIGHT), positions, normals, triangles)
     centre, half_width, half_height, strength = AREA_LIGHT
     # Horizontal, facing straight down.
     below = np.add(centre, (0.0, -1.0, 0.0))
@@ -516,9 +361,7 @@ def dof(doc, teapot, prefix):
     material = doc.material("teapot", TEAPOT_TINTS[1])
     add_teapots(doc, teapot, [material], [DOF_TEAPOT], with_uvs=False)
     positions, normals, _, triangles = ground_quad(GROUND_HALF_WIDTH, DOF_GROUND_Z)
-    doc.node({"name": "ground", "mesh": doc.mesh("ground", [
-        (doc.geometry(positions, normals), doc.indices(triangles),
-         doc.material("ground", DOF_GROUND_ALBEDO))])})
+    doc.mesh_node("ground", doc.material("ground", DOF_GROUND_ALBEDO), positions, normals, triangles)
     add_lights(doc, [DOF_KEY_LIGHT])
 
     eye = np.array(DOF_CAMERA_EYE)
@@ -533,7 +376,7 @@ def dof(doc, teapot, prefix):
     # Focused on the teapot's body axis, half way up the body.
     focus_point = np.array([x, 0.25 * TEAPOT_WIDTH, z])
     focus = float(np.dot(focus_point - eye, forward))
-    doc.camera(DOF_CAMERA_EYE, DOF_CAMERA_TARGET,
+    add_camera(doc, DOF_CAMERA_EYE, DOF_CAMERA_TARGET,
                {"aperture_radius": DOF_APERTURE_RADIUS, "focus_distance": focus})
 
 
@@ -545,9 +388,8 @@ def motion_blur(doc, teapot, prefix):
     doc.translation_animation("teapot slides sideways", node, MOTION_SHUTTER,
                               [(x0, TEAPOT_FLOOR_GAP, z0), (x1, TEAPOT_FLOOR_GAP, z1)])
     positions, normals, _, triangles = ground_quad(MOTION_GROUND_HALF_WIDTH, MOTION_GROUND_Z)
-    doc.node({"name": "ground", "mesh": doc.mesh("ground", [
-        (doc.geometry(positions, normals), doc.indices(triangles),
-         doc.material("ground", MOTION_GROUND_ALBEDO))])})
+    doc.mesh_node("ground", doc.material("ground", MOTION_GROUND_ALBEDO), positions, normals,
+                  triangles)
     add_lights(doc, [MOTION_KEY_LIGHT])
 
     # The moving light, modelled around its node's origin, facing MOTION_LIGHT_AIM from the
@@ -562,7 +404,7 @@ def motion_blur(doc, teapot, prefix):
 
     forward, _, _ = camera_axes(MOTION_CAMERA_EYE, MOTION_CAMERA_TARGET)
     focus = float(np.dot(np.subtract(MOTION_CAMERA_TARGET, MOTION_CAMERA_EYE), forward))
-    doc.camera(MOTION_CAMERA_EYE, MOTION_CAMERA_TARGET,
+    add_camera(doc, MOTION_CAMERA_EYE, MOTION_CAMERA_TARGET,
                {"aperture_radius": 0.0, "focus_distance": focus,
                 "shutter": [float(t) for t in MOTION_SHUTTER]})
 
@@ -576,27 +418,15 @@ SCENES = {
 }
 
 
-def scene_list(text):
-    names = [name for name in text.split(",") if name]
-    for name in names:
-        if name not in SCENES:
-            raise argparse.ArgumentTypeError(
-                f"unknown scene '{name}' (scenes: {', '.join(SCENES)})")
-    return names
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--output-dir", type=Path, default=DEFAULT_OUTPUT_DIR,
                         help="the folder to write NAME.gltf, NAME.bin and NAME-*.png into "
-                             f"(default: {DEFAULT_OUTPUT_DIR.relative_to(REPO_ROOT)} in the "
-                             "repository)")
-    parser.add_argument("--only", type=scene_list, default=list(SCENES), metavar="A,B,...",
+                             f"(default: {in_repository(DEFAULT_OUTPUT_DIR)})")
+    parser.add_argument("--only", type=name_list(SCENES, "scene"), default=list(SCENES),
+                        metavar="A,B,...",
                         help=f"the scenes to write (default: all of {', '.join(SCENES)})")
-    parser.add_argument("--teapot-resolution", type=int_at_least(4),
-                        default=DEFAULT_TEAPOT_RESOLUTION, metavar="N",
-                        help="each Bezier patch is evaluated on an N x N grid of points "
-                             f"(default: {DEFAULT_TEAPOT_RESOLUTION})")
+    add_teapot_resolution_argument(parser, DEFAULT_TEAPOT_RESOLUTION)
     args = parser.parse_args()
     if not args.output_dir.is_dir():
         parser.error(f"--output-dir {args.output_dir} is not a folder")
@@ -604,23 +434,15 @@ def main():
     teapot = Teapot(args.teapot_resolution)
     for name in args.only:
         title, build = SCENES[name]
-        doc = Document(title, f"{name}.bin")
+        doc = Document(GENERATOR, title)
         build(doc, teapot, name)
-        text, buffer = doc.finish()
-        accessors = doc.gltf["accessors"]
-        # Images and buffer first, so that the new .gltf never refers to old ones.
-        files = [*doc.images.items(), (f"{name}.bin", buffer), (f"{name}.gltf", text.encode())]
         try:
-            for file_name, data in files:
-                write_atomically(args.output_dir / file_name, data)
+            files = doc.write(args.output_dir / f"{name}.gltf")
         except Failure as e:
             sys.exit(f"{parser.prog}: error: {e}")
-        triangles = sum(accessors[p["indices"]]["count"] // 3
-                        for node in doc.gltf["nodes"] if "mesh" in node
-                        for p in doc.gltf["meshes"][node["mesh"]]["primitives"])
         sizes = sum(len(data) for _, data in files)
         print(f"wrote {name}: {', '.join(f for f, _ in files)} ({sizes} bytes, "
-              f"{triangles} triangles)")
+              f"{doc.triangle_count()} triangles)")
 
 
 if __name__ == "__main__":

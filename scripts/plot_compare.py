@@ -29,7 +29,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-from script_support import Failure, draw_reference_slopes, save_png_atomically  # noqa: E402
+from plot_support import draw_reference_slopes, fit_slope, powers_of_two, save_png_atomically  # noqa: E402
+from script_support import Failure  # noqa: E402
 
 HEADER = "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s"
 # The columns the plots use; any others, samples_per_s included, are ignored.
@@ -145,22 +146,18 @@ def group_by_scene(paths):
     return scenes
 
 
-def fit_slope(spp, rmse):
-    """Least-squares slope of log RMSE against log spp over the powers of two, or NaN.
+def compare_slope(spp, rmse):
+    """The slope of log RMSE against log spp over the powers of two, or NaN.
 
-    Powers of two only, because that is where the sequences complete their nets and the
-    error between them wobbles. With four or more, the largest is left out: the reference
-    is itself a finite render, so near its sample count the RMSE measures the reference's
-    own noise as much as the render's and the curve flattens. Fewer than two powers of two
-    still make a plot worth seeing, so that gives NaN (shown as n/a) rather than an error.
+    With four or more, the largest is left out: the reference is itself a finite render, so
+    near its sample count the RMSE measures the reference's own noise as much as the render's
+    and the curve flattens. Fewer than two powers of two still make a plot worth seeing, so
+    that gives NaN (shown as n/a) rather than an error.
     """
-    whole = spp.astype(np.int64)
-    keep = (whole == spp) & ((whole & (whole - 1)) == 0)
+    keep = powers_of_two(spp)
     if keep.sum() >= 4:
         keep &= spp < spp[keep].max()
-    if keep.sum() < 2:
-        return np.nan
-    return np.polyfit(np.log(spp[keep]), np.log(rmse[keep]), 1)[0]
+    return fit_slope(spp, rmse, keep)
 
 
 def plot_scene(stem, seeds, runs, out_path):
@@ -173,7 +170,7 @@ def plot_scene(stem, seeds, runs, out_path):
         rmse = np.array([row["rmse_mean"] for row in rows])
         rmse_std = np.array([row["rmse_std"] for row in rows])
         seconds = np.array([row["seconds_mean"] for row in rows])
-        slope = fit_slope(spp, rmse)
+        slope = compare_slope(spp, rmse)
         table.append((sequence, slope, spp[-1], rmse[-1], seconds[-1]))
         color = f"C{i}"  # the same colour for a sequence in both panels
         slope_text = "n/a" if np.isnan(slope) else f"{slope:.2f}"

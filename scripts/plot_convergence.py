@@ -17,7 +17,6 @@ for each function (default: the current directory).
 """
 
 import argparse
-import io
 import sys
 from pathlib import Path
 
@@ -27,8 +26,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-from script_support import (DEFAULT_PMJTRACE, SEQUENCES_EPILOG, Failure, draw_reference_slopes,  # noqa: E402
-                            int_at_least, run_pmjtrace, save_png_atomically)
+from plot_support import (draw_reference_slopes, fit_slope, pmjtrace_table,  # noqa: E402
+                          powers_of_two, save_png_atomically)
+from script_support import (SEQUENCES_EPILOG, Failure, add_pmjtrace_argument,  # noqa: E402
+                            add_seed_argument, int_at_least)
 
 DEFAULT_SEQUENCES = "random,halton-owen,sobol-owen,pj,pmj,pmj02"
 REFERENCE_SLOPES = (-0.5, -0.75, -1.5)
@@ -37,31 +38,26 @@ FIT_LO = 16  # below this even good sequences have not settled into their asympt
 
 def measure(binary, function, sequence, count, trials, seed):
     """Returns (n, mean error) arrays from `pmjtrace integrate`."""
-    out = run_pmjtrace(binary, ["integrate", "--function", function, "--sequence", sequence,
-                                "--count", str(count), "--trials", str(trials),
-                                "--seed", str(seed)])
-    try:
-        table = np.loadtxt(io.StringIO(out), comments="#", ndmin=2)
-    except ValueError as e:
-        raise Failure(f"unexpected output from pmjtrace integrate: {e}")
+    table = pmjtrace_table(binary, ["integrate", "--function", function, "--sequence", sequence,
+                                    "--count", str(count), "--trials", str(trials),
+                                    "--seed", str(seed)])
     if table.shape[0] == 0 or table.shape[1] != 2:
         raise Failure("pmjtrace integrate printed no 'n error' lines")
     return table[:, 0], table[:, 1]
 
 
-def fit_slope(n, error):
-    """Least-squares slope of log error against log n over powers of two 16..max_n/2.
+def convergence_slope(n, error):
+    """The slope of log error against log n over the powers of two 16..max_n/2.
 
-    Powers of two only, because that is where the sequences complete their nets and the
-    error between them wobbles. The range matches the '# slope' line pmjtrace prints, so
-    the two can be checked against each other.
+    The range matches the '# slope' line pmjtrace prints, so the two can be checked against
+    each other.
     """
-    ni = n.astype(np.int64)
-    keep = (ni >= FIT_LO) & (ni <= n.max() / 2) & ((ni & (ni - 1)) == 0) & (error > 0)
-    if keep.sum() < 2:
+    keep = powers_of_two(n) & (n >= FIT_LO) & (n <= n.max() / 2) & (error > 0)
+    slope = fit_slope(n, error, keep)
+    if np.isnan(slope):
         raise Failure(f"need at least two powers of two between {FIT_LO} and count/2 "
                       "to fit a slope; use --count 64 or more")
-    return np.polyfit(np.log(n[keep]), np.log(error[keep]), 1)[0]
+    return slope
 
 
 def plot_function(binary, function, sequences, count, trials, seed, out_path):
@@ -70,7 +66,7 @@ def plot_function(binary, function, sequences, count, trials, seed, out_path):
     start_errors, all_errors, n_min, n_max = [], [], np.inf, 0
     for sequence in sequences:
         n, error = measure(binary, function, sequence, count, trials, seed)
-        slope = fit_slope(n, error)
+        slope = convergence_slope(n, error)
         rows.append((sequence, slope, error[-1]))
         ax.plot(n, error, lw=1.2, label=f"{sequence} (slope {slope:.2f})")
         start_errors.append(np.interp(FIT_LO, n, error))
@@ -123,13 +119,10 @@ def main():
                         help="largest sample count (default: 4096)")
     parser.add_argument("--trials", type=int_at_least(1), default=100,
                         help="independent patterns averaged per point (default: 100)")
-    # pmjtrace reads the seed as unsigned and would silently wrap a negative one.
-    parser.add_argument("--seed", type=int_at_least(0), default=1,
-                        help="pmjtrace seed (default: 1)")
+    add_seed_argument(parser)
     parser.add_argument("-o", "--output",
                         help="PNG path with --function, directory with --functions")
-    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE,
-                        help=f"pmjtrace binary (default: {DEFAULT_PMJTRACE})")
+    add_pmjtrace_argument(parser)
     args = parser.parse_args()
 
     if args.function:

@@ -27,8 +27,9 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
-from script_support import (DEFAULT_PMJTRACE, SEQUENCES_EPILOG, Failure,  # noqa: E402
-                            int_at_least, run_pmjtrace, save_png_atomically)
+from plot_support import pmjtrace_table, save_png_atomically  # noqa: E402
+from script_support import (SEQUENCES_EPILOG, Failure, add_pmjtrace_argument,  # noqa: E402
+                            add_seed_argument, int_at_least)
 
 PREFIXES = (4, 16, 64, 256, 1024)
 COUNT = PREFIXES[-1]
@@ -45,14 +46,10 @@ MAX_STRIP_TICKS = 64
 def load_patterns(binary, sequence, seed, patterns):
     """Returns an array (patterns, COUNT, 3) of x, y, class."""
     # One call serves both rows: pattern 0 is the one the prefixes show.
-    out = run_pmjtrace(binary, ["points", "--sequence", sequence, "--count", str(COUNT),
-                                "--seed", str(seed), "--patterns", str(patterns),
-                                "--classes"])
-    try:
-        # Blank lines between patterns are skipped, so the patterns just follow each other.
-        table = np.loadtxt(out.splitlines(), ndmin=2)
-    except ValueError as e:
-        raise Failure(f"unexpected output from pmjtrace points: {e}")
+    # Blank lines between patterns are skipped, so the patterns just follow each other.
+    table = pmjtrace_table(binary, ["points", "--sequence", sequence, "--count", str(COUNT),
+                                    "--seed", str(seed), "--patterns", str(patterns),
+                                    "--classes"])
     if table.shape != (patterns * COUNT, 3):
         raise Failure(f"pmjtrace points printed {table.shape[0]} rows of {table.shape[1]} "
                       f"columns, expected {patterns * COUNT} of 3")
@@ -205,15 +202,12 @@ def main():
     which.add_argument("--sequence", help="sequence name, e.g. pmj02")
     which.add_argument("--compare", type=lambda text: [s for s in text.split(",") if s],
                        metavar="S1,S2,...", help="overlay the radial spectra of these sequences")
-    # pmjtrace reads the seed as unsigned and would silently wrap a negative one.
-    parser.add_argument("--seed", type=int_at_least(0), default=1,
-                        help="pmjtrace seed (default: 1)")
+    add_seed_argument(parser)
     parser.add_argument("--spectrum-seeds", type=int_at_least(1), default=64, metavar="K",
                         help="independent patterns averaged in the spectrum (default: 64)")
     parser.add_argument("-o", "--output",
                         help="PNG path (default: points_<sequence>.png, or spectra.png with --compare)")
-    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE,
-                        help=f"pmjtrace binary (default: {DEFAULT_PMJTRACE})")
+    add_pmjtrace_argument(parser)
     args = parser.parse_args()
 
     try:

@@ -1,20 +1,24 @@
-"""Helpers shared by the scripts in this folder.
+"""Helpers shared by the scripts in this folder and the tests that run pmjtrace on references.
 
-One-line errors (Failure), atomic file writes, argparse types, and running the pmjtrace
-binary. The scripts import this as a plain module: Python puts a script's own folder first
-on sys.path, whether the script is executed directly or run as `python3 path/to/script.py`.
+One-line errors (Failure), atomic file writes, the arguments several scripts take, running
+the pmjtrace binary, and `pmjtrace compare` on a reference (tests/references/). The scripts
+import this as a plain module: Python puts a script's own folder first on sys.path, whether
+the script is executed directly or run as `python3 path/to/script.py`; the tests put this
+folder on sys.path themselves.
 """
 
 import argparse
 import csv
-import io
 import json
+import math
 import os
 import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
-DEFAULT_PMJTRACE = Path(__file__).resolve().parent.parent / "build" / "pmjtrace"
+REPOSITORY = Path(__file__).resolve().parent.parent
+DEFAULT_PMJTRACE = REPOSITORY / "build" / "pmjtrace"
 # The --help epilog of the scripts that take pmjtrace's sequence names.
 SEQUENCES_EPILOG = ("Sequences: random, halton-rot, halton-owen, sobol-rot, sobol-xor, "
                     "sobol-owen, pj, pmj, pmj02, pjbn, pmjbn, pmj02bn.")
@@ -24,19 +28,62 @@ class Failure(Exception):
     """An error to report as one line, without a traceback."""
 
 
-def run_pmjtrace(binary, args, cwd=None):
-    """Runs pmjtrace with args (in cwd if given) and returns its stdout; Failure if it cannot run or fails."""
+# --- running pmjtrace ---
+
+def _run(binary, args, cwd, exits):
+    """Runs pmjtrace with args (in cwd if given); Failure if it cannot run or its exit status
+    is not one of exits."""
+    args = [str(a) for a in args]
     program = str(Path(binary).resolve()) if cwd else str(binary)  # a relative path would move with cwd
     try:
         result = subprocess.run([program, *args], capture_output=True, text=True, cwd=cwd)
     except OSError as e:
         raise Failure(f"cannot run pmjtrace at {binary}: {e.strerror} "
                       "(build it with scripts/setup.sh or pass --pmjtrace)")
-    if result.returncode != 0:
+    if result.returncode not in exits:
         message = result.stderr.strip().splitlines()
         raise Failure(f"pmjtrace {' '.join(args)} failed (exit {result.returncode}): "
                       f"{message[0] if message else 'no message'}")
-    return result.stdout
+    return result
+
+
+def run_pmjtrace(binary, args, cwd=None):
+    """Runs pmjtrace with args (in cwd if given) and returns its stdout; Failure if it cannot
+    run or fails."""
+    return _run(binary, args, cwd, exits=(0,)).stdout
+
+
+def check_image(binary, image, reference, arguments=()):
+    """Runs `pmjtrace check` of image against reference with arguments; returns whether the
+    two match and what check printed. Failure only if check cannot run or errs (exit 2):
+    exit 1 means the images differ."""
+    result = _run(binary, ["check", image, "--reference", reference, *arguments], None,
+                  exits=(0, 1))
+    return result.returncode == 0, result.stdout
+
+
+# --- references (tests/references/) and `pmjtrace compare` on them ---
+
+def _references_folder(repository):
+    return Path(repository) / "tests" / "references"
+
+
+def load_references(repository=REPOSITORY):
+    """The records of references.json, by reference name: scene, resolution, render flags."""
+    return json.loads((_references_folder(repository) / "references.json").read_text())
+
+
+def reference_image(repository, name):
+    """The reference image of reference NAME."""
+    return _references_folder(repository) / f"{name}.exr"
+
+
+def reference_record(repository, name):
+    """The record of reference NAME; Failure if there is none."""
+    records = load_references(repository)
+    if name not in records:
+        raise Failure(f"no reference named {name} (known: {', '.join(records)})")
+    return records[name]
 
 
 def compare_flags(render_flags):
@@ -48,20 +95,61 @@ def compare_flags(render_flags):
     return out
 
 
+def run_compare(binary, repository, name, csv_path, arguments):
+    """Runs `pmjtrace compare` on the scene of reference NAME against it, with its render
+    flags and arguments, writing the CSV csv_path; returns what compare printed."""
+    record = reference_record(repository, name)
+    return run_pmjtrace(binary, ["compare", Path(repository) / record["scene"],
+                                 "--reference", reference_image(repository, name),
+                                 "--csv", csv_path, *arguments, *compare_flags(record["flags"])])
+
+
+def read_compare_csv(path):
+    """The rows of a CSV `pmjtrace compare --csv` wrote, every column a number but the scene
+    and the sequence."""
+    with open(path, newline="") as f:
+        return [{k: (v if k in ("scene", "sequence") else float(v)) for k, v in row.items()}
+                for row in csv.DictReader(f)]
+
+
 def compare_on_reference(binary, repository, name, arguments):
-    """Runs `pmjtrace compare` on the scene of reference NAME (tests/references/) with its
-    render flags and `arguments`, prints compare's table, and returns the CSV rows keyed by
-    (sequence, spp). Failure if compare fails."""
-    references = Path(repository) / "tests" / "references"
-    record = json.loads((references / "references.json").read_text())[name]
+    """Runs `pmjtrace compare` on reference NAME (run_compare), prints compare's table, and
+    returns the CSV rows keyed by (sequence, spp). Failure if compare fails."""
     with tempfile.TemporaryDirectory() as work:
         table = Path(work) / "compare.csv"
-        print(run_pmjtrace(binary, ["compare", str(Path(repository) / record["scene"]), "--reference",
-                                    str(references / f"{name}.exr"), "--csv", str(table), *arguments,
-                                    *compare_flags(record["flags"])]), end="")
-        with table.open(newline="") as f:
-            return {(r["sequence"], int(r["spp"])): r for r in csv.DictReader(f)}
+        print(run_compare(binary, repository, name, table, arguments), end="")
+        return {(r["sequence"], int(r["spp"])): r for r in read_compare_csv(table)}
 
+
+def interpolate_log_log(points, x):
+    """y at x, log-log between the bracketing (x, y) points, or None outside them."""
+    points = sorted(points)
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        if x0 <= x <= x1:
+            return y0 * (y1 / y0) ** (math.log(x / x0) / math.log(x1 / x0))
+    return None
+
+
+# --- the tests on references ---
+
+def reference_test_parser(description):
+    """The argument parser of a test on a reference: PMJTRACE REPOSITORY NAME."""
+    parser = argparse.ArgumentParser(description=description,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("pmjtrace", type=Path)
+    parser.add_argument("repository", type=Path)
+    parser.add_argument("name")
+    return parser
+
+
+def exit_with_failures(failures):
+    """Prints each failure and exits, with status 1 if there are any."""
+    for f in failures:
+        print("FAIL:", f)
+    sys.exit(1 if failures else 0)
+
+
+# --- files ---
 
 def write_atomically(path, data):
     """Replaces path with the bytes data in one step; Failure if it cannot.
@@ -86,26 +174,12 @@ def write_atomically(path, data):
             os.unlink(tmp)
 
 
-def save_png_atomically(fig, path):
-    """Saves the matplotlib figure fig as a PNG at path, with write_atomically."""
-    png = io.BytesIO()
-    fig.savefig(png, format="png")
-    write_atomically(path, png.getvalue())
+# --- arguments ---
 
-
-def draw_reference_slopes(ax, slopes, n_start, y_start, n_max, y_floor):
-    """Dashed lines y_start * (n / n_start)^s for each slope s, labelled at their end.
-
-    Each stops at n_max or where it falls below y_floor, so that a steep line does not stretch
-    the y axis far below every curve."""
-    import numpy as np  # only the plotting scripts need it
-
-    for s in slopes:
-        n_end = min(n_max, n_start * (y_floor / y_start) ** (1 / s))
-        xs = np.geomspace(n_start, n_end, 50)
-        ax.plot(xs, y_start * (xs / n_start) ** s, ls="--", lw=0.9, color="0.6", zorder=1)
-        ax.annotate(f"$N^{{{s:g}}}$", (n_end, y_start * (n_end / n_start) ** s), color="0.45",
-                    xytext=(3, 0), textcoords="offset points", va="center", fontsize=10)
+def in_repository(path):
+    """How --help names a default path in the repository: relative to it, which holds on any
+    machine."""
+    return f"{Path(path).relative_to(REPOSITORY)} in the repository"
 
 
 def int_at_least(minimum):
@@ -116,3 +190,35 @@ def int_at_least(minimum):
             raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
         return value
     return integer
+
+
+def name_list(known, what):
+    """An argparse type: comma-separated names, each one of known (what names one of them)."""
+    def names(text):
+        chosen = [name for name in text.split(",") if name]
+        unknown = [name for name in chosen if name not in known]
+        if unknown:
+            raise argparse.ArgumentTypeError(
+                f"unknown {what} '{unknown[0]}' (known: {', '.join(known)})")
+        return chosen
+    return names
+
+
+def add_pmjtrace_argument(parser):
+    parser.add_argument("--pmjtrace", type=Path, default=DEFAULT_PMJTRACE,
+                        help=f"pmjtrace binary (default: {DEFAULT_PMJTRACE})")
+
+
+def add_seed_argument(parser):
+    # pmjtrace reads the seed as unsigned and would silently wrap a negative one.
+    parser.add_argument("--seed", type=int_at_least(0), default=1,
+                        help="pmjtrace seed (default: 1)")
+
+
+def add_teapot_resolution_argument(parser, default):
+    # Coarser grids cut across the spout's tip, leaving triangles that face against their
+    # vertex normals.
+    parser.add_argument("--teapot-resolution", type=int_at_least(4),
+                        default=default, metavar="N",
+                        help="each Bezier patch is evaluated on an N x N grid of points "
+                             f"(default: {default})")
