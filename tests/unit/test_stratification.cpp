@@ -3,8 +3,8 @@
 
 #include <span>
 
-#include "sampling.h"
-#include "stratification.h"
+#include "support/sequence_sampling.h"
+#include "support/stratification.h"
 
 namespace pmj {
 namespace {

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "analysis/convergence.h"
-#include "sampling.h"
+#include "support/sequence_sampling.h"
 
 namespace pmj {
 namespace {

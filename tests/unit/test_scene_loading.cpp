@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "gltf_builder.h"
+#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
 
 namespace pmj {

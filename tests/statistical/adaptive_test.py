@@ -20,7 +20,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 from script_support import (Failure, check_image, compare_on_reference, exit_with_failures,  # noqa: E402
                             interpolate_log_log, reference_image, reference_record, reference_test_parser,
                             run_pmjtrace)

@@ -11,7 +11,7 @@
 
 #include "render/integrator.h"
 #include "render/spherical_triangle.h"
-#include "sampling.h"
+#include "support/sequence_sampling.h"
 
 namespace pmj {
 namespace {

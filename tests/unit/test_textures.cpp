@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "gltf_builder.h"
+#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
 #include "render/lights.h"
 

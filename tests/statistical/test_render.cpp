@@ -7,11 +7,11 @@
 #include <tbb/global_control.h>
 
 #include "bench/lane_wavefront.h"
-#include "gltf_builder.h"
+#include "support/gltf_builder.h"
 #include "film/exr_file.h"
 #include "render/gltf_scene.h"
 #include "render/renderer.h"
-#include "sampling.h"
+#include "support/sequence_sampling.h"
 
 namespace pmj {
 namespace {

@@ -24,7 +24,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 from script_support import (Failure, check_image, reference_image, reference_record,  # noqa: E402
                             reference_test_parser, run_pmjtrace)
 

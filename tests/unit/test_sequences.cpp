@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "samplers/hash.h"
-#include "sampling.h"
+#include "support/sequence_sampling.h"
 
 namespace pmj {
 namespace {

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "sampling/pixel_sampler.h"
-#include "stratification.h"
+#include "support/stratification.h"
 
 namespace pmj {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "samplers/progressive_jittered.h"
-#include "sampling.h"
-#include "stratification.h"
+#include "support/sequence_sampling.h"
+#include "support/stratification.h"
 
 namespace pmj {
 namespace {

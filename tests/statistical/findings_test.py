@@ -18,7 +18,7 @@ import math
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 from script_support import Failure, compare_on_reference, exit_with_failures, reference_test_parser  # noqa: E402
 
 SEQUENCES = ["random", "halton-owen", "sobol-owen", "pmj02"]

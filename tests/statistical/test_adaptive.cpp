@@ -7,7 +7,7 @@
 #include <tbb/global_control.h>
 
 #include "render/adaptive.h"
-#include "gltf_builder.h"
+#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
 
 namespace pmj {

@@ -1,0 +1,23 @@
+set(data ${PROJECT_SOURCE_DIR}/tests/data)
+
+# The plotting scripts run on the built binary (they need Debian's numpy and matplotlib).
+add_test(NAME scripts.plot_convergence
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_convergence.py --function fulldisk
+          --sequences random,pmj02 --count 256 --trials 16 --pmjtrace $<TARGET_FILE:pmjtrace>
+          -o ${CMAKE_CURRENT_BINARY_DIR}/convergence_fulldisk.png)
+add_test(NAME scripts.plot_points
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --sequence pmj02 --spectrum-seeds 4
+          --pmjtrace $<TARGET_FILE:pmjtrace> -o ${CMAKE_CURRENT_BINARY_DIR}/points_pmj02.png)
+add_test(NAME scripts.plot_spectra
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --compare pmj02,pmj02bn,pjbn --spectrum-seeds 4
+          --pmjtrace $<TARGET_FILE:pmjtrace> -o ${CMAKE_CURRENT_BINARY_DIR}/spectra.png)
+add_test(NAME scripts.plot_compare
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_compare.py ${data}/compare-sample.csv -o ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:pmjtrace>)
+add_test(NAME render_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:pmjtrace>
+          ${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf ${data}/textured-screen.gltf)
+
+set_tests_properties(scripts.plot_convergence scripts.plot_points scripts.plot_spectra scripts.plot_compare cli
+                     render_cli PROPERTIES LABELS end_to_end)

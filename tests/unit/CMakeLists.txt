@@ -1,0 +1,23 @@
+add_executable(pmjtrace_unit_tests
+  test_allocation_bound.cpp
+  test_bits.cpp
+  test_blue_noise.cpp
+  test_classes.cpp
+  test_image_comparison.cpp
+  test_metadata.cpp
+  test_pairing.cpp
+  test_scene_loading.cpp
+  test_screen_space.cpp
+  test_self_intersection.cpp
+  test_sequences.cpp
+  test_spherical_triangle.cpp
+  test_stratification.cpp
+  test_textures.cpp)
+target_include_directories(pmjtrace_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(pmjtrace_unit_tests PRIVATE pmjtrace_analysis GTest::gtest_main)
+gtest_discover_tests(pmjtrace_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# What calls OpenImageIO, apart: loading it costs every test process ~0.18 s at start.
+add_executable(pmjtrace_image_tests test_error_distribution.cpp)
+target_link_libraries(pmjtrace_image_tests PRIVATE pmjtrace_analysis GTest::gtest_main)
+gtest_discover_tests(pmjtrace_image_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
