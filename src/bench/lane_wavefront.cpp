@@ -243,7 +243,7 @@ class LaneWavefront {
     const F magnitude = max(max(max(max(abs(g.p0.x), abs(g.p0.y)), max(abs(g.p0.z), abs(g.p1.x))),
                                 max(max(abs(g.p1.y), abs(g.p1.z)), max(abs(g.p2.x), abs(g.p2.y)))),
                             abs(g.p2.z));
-    const F offset = magnitude * 0x1p-16f + 0x1p-24f;
+    const F offset = magnitude * ray_offset_scale + ray_offset_floor;
     const I reflects = g.hit & ((g.albedo.x != 0.0f) | (g.albedo.y != 0.0f) | (g.albedo.z != 0.0f));
 
     // The light point, uniform by area: the square folded along its diagonal (warps.h).
@@ -274,7 +274,7 @@ class LaneWavefront {
       if (!reflects[k]) continue;
       const int path = rays_.path[first + size_t(k)];
       if (lit[k])
-        shadows_.push(lane(shadow_origin, k), lane(shadow_direction, k), length[k] * (1.0f - 0x1p-10f),
+        shadows_.push(lane(shadow_origin, k), lane(shadow_direction, k), length[k] * (1.0f - shadow_ray_shortening),
                       lane(contribution, k), path);
       if (bounces)
         next_.push(lane(bounce_origin, k), lane(bounce, k), std::numeric_limits<float>::infinity(),

@@ -26,6 +26,7 @@
 #include "samplers/bits.h"
 #include "render/camera_rays.h"
 #include "render/gltf_scene.h"
+#include "render/path_vertex.h"
 #include "samplers/hash.h"
 #include "render/renderer.h"
 #include "render/sample_radiance.h"
@@ -110,29 +111,19 @@ struct Ray {
   glm::vec3 origin, direction;
 };
 
-struct ShadowRay {
-  glm::vec3 origin, direction;
-  float t_max;
+// A shadow ray with what its light sample adds when unblocked.
+struct WeightedShadowRay : ShadowRay {
   float weight;  // cos_surface cos_light / (distance^2 pdf_area) of the light sample
 };
 
-struct SurfacePoint {
-  glm::vec3 p;
-  glm::vec3 ng;      // unit geometric normal, front side by winding
-  glm::vec3 facing;  // ng turned toward the incoming ray
+// A path vertex as the bare tracers see it: static geometry, one material, no textures.
+struct SurfacePoint : PathVertex {
   const Material* material;
-  bool front;        // seen from the front: where an emitter emits
-  float magnitude;   // vertex_magnitude of the triangle, for offsetting rays
 };
 
 SurfacePoint surface_point(const Scene& scene, const Hit& hit, glm::vec3 direction) {
   const Mesh& mesh = scene.meshes[hit.mesh];
-  glm::uvec3 tri = mesh.triangles[hit.triangle];
-  glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y], p2 = mesh.positions[tri.z];
-  glm::vec3 ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
-  bool front = glm::dot(ng, direction) < 0;
-  return {(1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2, ng, front ? ng : -ng,
-          &scene.materials[mesh.material], front, vertex_magnitude(p0, p1, p2)};
+  return {path_vertex(mesh, hit, direction, 0.0f), &scene.materials[mesh.material]};
 }
 
 Point2 uniform_point(SplitMix64& rng) {
@@ -144,24 +135,20 @@ LightSample random_light_point(const Lights& lights, glm::vec3 from, SplitMix64&
   return lights.sample(to_unit_float(rng.next_u32()), uniform_point(rng), from);
 }
 
-// The shadow ray from s to a light sample, set up as the renderer sets it up (offset
-// origin, stopping short of the light's surface); empty when either side faces away.
-std::optional<ShadowRay> shadow_ray(const SurfacePoint& s, const LightSample& light) {
+// The shadow ray from s to a light sample, as the renderer casts it; empty when either side
+// faces away.
+std::optional<WeightedShadowRay> light_shadow_ray(const SurfacePoint& s, const LightSample& light) {
   glm::vec3 to_light = light.position - s.p;
   float distance2 = glm::dot(to_light, to_light);
   glm::vec3 wi = to_light / std::sqrt(distance2);
   float cos_light = -glm::dot(light.normal, wi), cos_surface = glm::dot(s.facing, wi);
   if (cos_light <= 0 || cos_surface <= 0) return std::nullopt;
-  glm::vec3 origin = offset_ray_origin(s.p, s.ng, wi, s.magnitude);
-  glm::vec3 shadow = light.position - origin;
-  float length = glm::length(shadow);
-  return ShadowRay{origin, shadow / length, length * (1.0f - 0x1p-10f),
-                   cos_surface * cos_light / (distance2 * light.pdf_area)};
+  return WeightedShadowRay{shadow_ray(s, wi, light.position), cos_surface * cos_light / (distance2 * light.pdf_area)};
 }
 
 Ray cosine_bounce(const SurfacePoint& s, SplitMix64& rng) {
   glm::vec3 wi = Frame(s.facing).to_world(cosine_hemisphere(uniform_point(rng)));
-  return {offset_ray_origin(s.p, s.ng, wi, s.magnitude), wi};
+  return {leaving(s, wi), wi};
 }
 
 // ---- raw Embree rays ----
@@ -196,10 +183,10 @@ std::vector<Ray> diffuse_rays(const std::vector<SurfacePoint>& hits, SplitMix64&
 }
 
 // Light points behind the surface are left out, as the renderer never traces them.
-std::vector<ShadowRay> light_rays(const Lights& lights, const std::vector<SurfacePoint>& hits, SplitMix64& rng) {
-  std::vector<ShadowRay> rays;
+std::vector<WeightedShadowRay> light_rays(const Lights& lights, const std::vector<SurfacePoint>& hits, SplitMix64& rng) {
+  std::vector<WeightedShadowRay> rays;
   for (const SurfacePoint& s : hits)
-    if (auto r = shadow_ray(s, random_light_point(lights, s.p, rng))) rays.push_back(*r);
+    if (auto r = light_shadow_ray(s, random_light_point(lights, s.p, rng))) rays.push_back(*r);
   return rays;
 }
 
@@ -248,7 +235,7 @@ void trace_closest(const RayTracer& tracer, const std::vector<Ray>& rays, std::v
 }
 
 template <bool Packets>
-void trace_shadows(const RayTracer& tracer, const std::vector<ShadowRay>& rays, std::vector<char>& blocked) {
+void trace_shadows(const RayTracer& tracer, const std::vector<WeightedShadowRay>& rays, std::vector<char>& blocked) {
   blocked.resize(rays.size());
   if constexpr (!Packets) {
     for (size_t k = 0; k < rays.size(); ++k) blocked[k] = tracer.occluded(rays[k].origin, rays[k].direction, rays[k].t_max);
@@ -276,7 +263,7 @@ double closest_hit_rate(const RayTracer& tracer, const std::vector<Ray>& rays, d
 }
 
 template <bool Packets>
-double occlusion_rate(const RayTracer& tracer, const std::vector<ShadowRay>& rays, double seconds) {
+double occlusion_rate(const RayTracer& tracer, const std::vector<WeightedShadowRay>& rays, double seconds) {
   std::vector<char> blocked;
   return best_rate(seconds, double(rays.size()), [&] {
     trace_shadows<Packets>(tracer, rays, blocked);
@@ -306,7 +293,7 @@ RayFigures measure_rays(const SceneView& view, const BenchSettings& s) {
   const std::vector<Ray> diffuse = diffuse_rays(hits, rng);
   f.incoherent = closest_hit_rate<false>(view.tracer, diffuse, s.seconds);
   f.incoherent_packets = closest_hit_rate<true>(view.tracer, diffuse, s.seconds);
-  const std::vector<ShadowRay> shadow = light_rays(view.lights, hits, rng);
+  const std::vector<WeightedShadowRay> shadow = light_rays(view.lights, hits, rng);
   f.shadow = occlusion_rate<false>(view.tracer, shadow, s.seconds);
   f.shadow_packets = occlusion_rate<true>(view.tracer, shadow, s.seconds);
   return f;
@@ -330,13 +317,13 @@ glm::vec3 bare_path(const SceneView& view, Ray ray, SplitMix64& rng, PathTotals&
     if (!view.tracer.intersect(ray.origin, ray.direction, hit)) break;
     SurfacePoint s = surface_point(view.scene, hit, ray.direction);
     // Emitters met by a bounce are next-event estimation's share: count only those seen directly.
-    if (segment == 1 && s.front) radiance += s.material->emission;
+    if (segment == 1 && s.cos_out > 0) radiance += s.material->emission;
     // Where the renderer's paths end: on a black surface, and after the light sample of the
     // last vertex, so that both tracers cast the same rays.
-    if (s.material->albedo == glm::vec3(0.0f)) break;
+    if (!reflects(s.material->albedo)) break;
     glm::vec3 reflectance = s.material->albedo * inv_pi;
     LightSample light = random_light_point(view.lights, s.p, rng);
-    if (auto shadow = shadow_ray(s, light)) {
+    if (auto shadow = light_shadow_ray(s, light)) {
       ++totals.shadow_rays;
       if (!view.tracer.occluded(shadow->origin, shadow->direction, shadow->t_max))
         radiance += throughput * reflectance * shadow->weight * light.radiance;
@@ -397,7 +384,7 @@ WaveFigures measure_wave(const SceneView& view, const BenchSettings& s) {
   std::vector<int> path, next_path;  // the batch's path each ray belongs to
   std::vector<Hit> hits;
   std::vector<char> found, blocked;
-  std::vector<ShadowRay> shadows;
+  std::vector<WeightedShadowRay> shadows;
   std::vector<std::pair<int, glm::vec3>> unoccluded;  // what each shadow ray adds to which path
   glm::dvec3 total(0.0);
   uint64_t seed = 0, paths = 0;
@@ -424,10 +411,10 @@ WaveFigures measure_wave(const SceneView& view, const BenchSettings& s) {
           if (!found[r]) continue;
           const int k = path[r];
           const SurfacePoint sp = surface_point(view.scene, hits[r], rays[r].direction);
-          if (segment == 1 && sp.front) radiance[k] += sp.material->emission;
-          if (sp.material->albedo == glm::vec3(0.0f)) continue;
+          if (segment == 1 && sp.cos_out > 0) radiance[k] += sp.material->emission;
+          if (!reflects(sp.material->albedo)) continue;
           const LightSample light = random_light_point(view.lights, sp.p, rng[k]);
-          if (auto shadow = shadow_ray(sp, light)) {
+          if (auto shadow = light_shadow_ray(sp, light)) {
             shadows.push_back(*shadow);
             unoccluded.emplace_back(k, throughput[k] * sp.material->albedo * inv_pi * shadow->weight * light.radiance);
           }

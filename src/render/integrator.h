@@ -13,6 +13,7 @@
 
 #include "sampling/dimensions.h"
 #include "render/lights.h"
+#include "render/path_vertex.h"
 #include "render/ray_tracer.h"
 #include "render/scene.h"
 #include "render/warps.h"
@@ -36,7 +37,7 @@ struct SceneView {
 inline float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 
 // Radiance arriving at `origin` from `direction` (unit) at normalised shutter time `time`.
-// `samples.get(d)` returns the current sample's point of dimension pair d.
+// `samples.get(dimension, bounce)` returns the current sample's point of that dimension.
 template <class Samples>
 glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 direction, Samples& samples,
                      const PathSettings& settings, float time = 0.0f) {
@@ -49,18 +50,16 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     if (!view.tracer.intersect(origin, direction, hit, std::numeric_limits<float>::infinity(), time)) break;
     const Mesh& mesh = view.scene.meshes[hit.mesh];
     const Material& material = view.scene.materials[mesh.material];
-    glm::uvec3 tri = mesh.triangles[hit.triangle];
-    glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
-    glm::vec3 ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));  // front side, by winding
-    glm::vec3 p = (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2;
-    const float magnitude = vertex_magnitude(p0, p1, p2);
-    float cos_out = -glm::dot(ng, direction);
+    const PathVertex vertex = path_vertex(mesh, hit, direction, time);
+    const glm::uvec3 tri = vertex.triangle;
+    const glm::vec3 p = vertex.p;
 
-    if (material.emissive() && cos_out > 0) {
+    if (material.emissive() && vertex.cos_out > 0) {
       float weight = 1.0f;
       if (segments > 1 && settings.strategy == LightStrategy::light_only) weight = 0.0f;
       if (segments > 1 && settings.strategy == LightStrategy::mis) {
-        float light_pdf = view.lights.pdf_area(hit.mesh, hit.triangle, previous, p, time) * hit.t * hit.t / cos_out;
+        float light_pdf =
+            view.lights.pdf_area(hit.mesh, hit.triangle, previous, p, time) * hit.t * hit.t / vertex.cos_out;
         weight = power_heuristic(bsdf_pdf, light_pdf);
       }
       radiance += weight * throughput *
@@ -68,11 +67,10 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
     }
     if (segments >= settings.max_segments) break;
     glm::vec3 albedo = surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
-    // A black surface (an emitter's, typically) reflects nothing: every further term is zero.
-    if (albedo == glm::vec3(0.0f)) break;
+    if (!reflects(albedo)) break;
 
-    // Both faces reflect; the shading frame faces the incoming ray.
-    glm::vec3 facing = cos_out > 0 ? ng : -ng;
+    // The shading frame faces the incoming ray, as the vertex's facing normal does.
+    const glm::vec3 facing = vertex.facing;
     glm::vec3 ns = facing;
     if (!mesh.normals.empty()) {
       glm::vec3 n = (1 - hit.u - hit.v) * mesh.normal(tri.x, time) + hit.u * mesh.normal(tri.y, time) +
@@ -95,11 +93,8 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
       glm::vec3 wi = to_light / std::sqrt(distance2);
       float cos_light = -glm::dot(light.normal, wi), cos_surface = glm::dot(ns, wi);
       if (cos_light > 0 && cos_surface > 0 && glm::dot(wi, facing) > 0) {
-        glm::vec3 shadow_origin = offset_ray_origin(p, ng, wi, magnitude);
-        glm::vec3 shadow = light.position - shadow_origin;
-        float length = glm::length(shadow);
-        // Stop short of the light's own surface.
-        if (!view.tracer.occluded(shadow_origin, shadow / length, length * (1.0f - 0x1p-10f), time)) {
+        const ShadowRay shadow = shadow_ray(vertex, wi, light.position);
+        if (!view.tracer.occluded(shadow.origin, shadow.direction, shadow.t_max, time)) {
           float light_pdf = light.pdf_area * distance2 / cos_light;
           float weight = settings.strategy == LightStrategy::mis && !last
                              ? power_heuristic(light_pdf, cos_surface * inv_pi)
@@ -123,7 +118,7 @@ glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 directio
       throughput /= survive;
     }
     previous = p;
-    origin = offset_ray_origin(p, ng, wi, magnitude);
+    origin = leaving(vertex, wi);
     direction = wi;
   }
   return radiance;

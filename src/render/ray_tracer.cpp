@@ -89,9 +89,7 @@ float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
 
 glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 ng, glm::vec3 d, float magnitude) {
   const glm::vec3 n = glm::dot(ng, d) < 0 ? -ng : ng;
-  // An interpolated point is off by a few ulps of the largest vertex coordinate; 2^-16
-  // relative is far above that and still small at scene scale.
-  return p + n * (magnitude * 0x1p-16f + 0x1p-24f);
+  return p + n * (magnitude * ray_offset_scale + ray_offset_floor);
 }
 
 }  // namespace pmj

@@ -59,4 +59,12 @@ float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);
 // the origin carries errors of the size of its vertices.
 glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 ng, glm::vec3 d, float magnitude);
 
+// The push is magnitude * ray_offset_scale + ray_offset_floor. An interpolated point is off
+// by a few ulps of the largest vertex coordinate; 2^-16 relative is far above that and still
+// small at scene scale.
+constexpr float ray_offset_scale = 0x1p-16f, ray_offset_floor = 0x1p-24f;
+
+// A shadow ray stops this fraction of its length short of the light's own surface.
+constexpr float shadow_ray_shortening = 0x1p-10f;
+
 }  // namespace pmj
