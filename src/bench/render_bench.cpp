@@ -1,6 +1,8 @@
 // bench-render: where the renderer stands against raw Embree rays and against a bare
 // Lambertian path tracer, all on the same scene and camera and measured in one run, so that
 // the ratios are meaningful on a noisy machine.
+#include "bench/render_bench.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -19,17 +21,15 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include "bench/render_bench.h"
-
 #include "bench/lane_wavefront.h"
 #include "bench/timing.h"
-#include "samplers/bits.h"
 #include "render/camera_rays.h"
 #include "render/gltf_scene.h"
 #include "render/path_vertex.h"
-#include "samplers/hash.h"
 #include "render/renderer.h"
 #include "render/sample_radiance.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
 #include "sampling/pixel_sampler.h"
 
 namespace pmj {

@@ -1,11 +1,11 @@
 // bench: single-thread speed of every sequence, with `random` as the floor,
 // all measured in one run so that the ratios are meaningful on a noisy machine.
+#include "bench/sequence_bench.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <vector>
-
-#include "bench/sequence_bench.h"
 
 #include "bench/timing.h"
 #include "samplers/sequence.h"

@@ -87,12 +87,12 @@ void add_compare_command(CLI::App& app) {
                   "Pairings of the pixel's pattern with the others to compare (naive, shuffled, stratified); "
                   "given, rows are labelled NAME/pairing=P. Default: each sequence's own, as render's")
       ->delimiter(',')
-      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
+      ->check(CLI::IsMember(names_of(all_pairings, pairing_name)));
   cmd->add_option("--screen-spaces", o->screen_spaces,
                   "Screen-space modes to compare (independent, blocks, blue-noise); rows other than a lone "
                   "'independent' are labelled NAME/screen=S")
       ->delimiter(',')
-      ->check(CLI::IsMember({"independent", "blocks", "blue-noise"}))
+      ->check(CLI::IsMember(names_of(all_screen_spaces, screen_space_name)))
       ->capture_default_str();
   cmd->add_option("--max-depth", s.max_depth, "Maximum path segments")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--roulette-depth", s.roulette_depth, "Russian roulette after this many segments (0: off)")

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/convergence.h"
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "analysis/convergence.h"
 
 namespace pmj {
 

@@ -5,6 +5,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "render/adaptive.h"
 #include "samplers/sequence.h"
 
 namespace pmj {
@@ -40,7 +41,7 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<in
                      "below 1) or least-squares (the deviation of the pixel's mean over the square root of its "
                      "count: samples in proportion to each pixel's noise, for the least squared error; thresholds "
                      "on another scale)")
-      ->check(CLI::IsMember({"relative", "least-squares"}))
+      ->check(CLI::IsMember(names_of(all_adaptive_rules, adaptive_rule_name)))
       ->capture_default_str();
   command.add_option("--min-spp", min_spp, "Adaptive: samples every pixel gets before any stops (a multiple of 4)")
       ->check(CLI::Range(4u, 1u << 24))

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,14 @@ namespace pmj {
 struct ExitStatus {
   int status;
 };
+
+// The names of every value of an enum, for CLI::IsMember: `names_of(all_pairings, pairing_name)`.
+template <class Values, class Name>
+std::vector<std::string> names_of(const Values& values, Name name) {
+  std::vector<std::string> names;
+  for (auto v : values) names.emplace_back(name(v));
+  return names;
+}
 
 // A validator accepting the registered sequence names.
 CLI::Validator sequence_validator();

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <memory>
 
+#include "analysis/image_comparison.h"
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "film/exr_file.h"
-#include "analysis/image_comparison.h"
 
 namespace pmj {
 

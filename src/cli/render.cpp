@@ -13,11 +13,11 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "render/adaptive.h"
 #include "film/exr_file.h"
+#include "film/png_preview.h"
+#include "render/adaptive.h"
 #include "render/gltf_scene.h"
 #include "render/image_decoding.h"
-#include "film/png_preview.h"
 #include "render/renderer.h"
 #include "sampling/sequence_traits.h"
 
@@ -329,11 +329,11 @@ void add_render_command(CLI::App& app) {
                   "shuffled), stratified (orders chosen so that every power-of-two prefix, and every aligned "
                   "block, is stratified in 4D, 3D or 5D). Default: stratified for sobol-xor, sobol-owen "
                   "and pmj02, shuffled for the others")
-      ->check(CLI::IsMember({"naive", "shuffled", "stratified"}));
+      ->check(CLI::IsMember(names_of(all_pairings, pairing_name)));
   cmd->add_option("--screen-space", o->screen_space,
                   "How pixels' first samples relate across the screen: independent, blocks (stratified over "
                   "each 4x4 block of pixels) or blue-noise (placed by a blue-noise mask, for blue-noise error)")
-      ->check(CLI::IsMember({"independent", "blocks", "blue-noise"}))
+      ->check(CLI::IsMember(names_of(all_screen_spaces, screen_space_name)))
       ->capture_default_str();
   cmd->add_option("--adaptive", o->adaptive,
                   "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "

@@ -126,7 +126,7 @@ std::vector<float> least_squares_errors(const Film& film, int r) {
 }  // namespace
 
 std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name) {
-  for (AdaptiveRule r : {AdaptiveRule::relative, AdaptiveRule::least_squares})
+  for (AdaptiveRule r : all_adaptive_rules)
     if (adaptive_rule_name(r) == name) return r;
   return std::nullopt;
 }
@@ -134,7 +134,11 @@ std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name) {
 int default_pool_radius(AdaptiveRule rule) { return rule == AdaptiveRule::least_squares ? 4 : 1; }
 
 std::string_view adaptive_rule_name(AdaptiveRule rule) {
-  return rule == AdaptiveRule::relative ? "relative" : "least-squares";
+  switch (rule) {
+    case AdaptiveRule::relative: return "relative";
+    case AdaptiveRule::least_squares: return "least-squares";
+  }
+  return {};
 }
 
 std::vector<float> adaptive_errors(const Film& film, int pool_radius, AdaptiveRule rule) {

@@ -29,6 +29,7 @@
 // than that one (a one-pixel dilation), so that an edge is not frozen on a lucky estimate.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -41,6 +42,7 @@
 namespace pmj {
 
 enum class AdaptiveRule { relative, least_squares };
+inline constexpr std::array all_adaptive_rules{AdaptiveRule::relative, AdaptiveRule::least_squares};
 
 std::optional<AdaptiveRule> parse_adaptive_rule(std::string_view name);
 std::string_view adaptive_rule_name(AdaptiveRule rule);

@@ -11,12 +11,12 @@
 
 #include <glm/glm.hpp>
 
-#include "sampling/dimensions.h"
 #include "render/lights.h"
 #include "render/path_vertex.h"
 #include "render/ray_tracer.h"
 #include "render/scene.h"
 #include "render/warps.h"
+#include "sampling/dimensions.h"
 
 namespace pmj {
 

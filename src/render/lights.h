@@ -13,8 +13,8 @@
 
 #include <glm/glm.hpp>
 
-#include "samplers/point.h"
 #include "render/scene.h"
+#include "samplers/point.h"
 
 namespace pmj {
 

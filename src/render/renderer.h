@@ -10,8 +10,8 @@
 
 #include "film/film.h"
 #include "render/integrator.h"
-#include "sampling/sample_layout.h"
 #include "samplers/sequence.h"
+#include "sampling/sample_layout.h"
 
 namespace pmj {
 

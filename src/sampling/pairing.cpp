@@ -14,7 +14,7 @@
 namespace pmj {
 
 std::optional<Pairing> parse_pairing(std::string_view name) {
-  for (Pairing p : {Pairing::naive, Pairing::shuffled, Pairing::stratified})
+  for (Pairing p : all_pairings)
     if (pairing_name(p) == name) return p;
   return std::nullopt;
 }

@@ -27,6 +27,7 @@
 namespace pmj {
 
 enum class Pairing { naive, shuffled, stratified };
+inline constexpr std::array all_pairings{Pairing::naive, Pairing::shuffled, Pairing::stratified};
 
 std::optional<Pairing> parse_pairing(std::string_view name);
 std::string_view pairing_name(Pairing pairing);

@@ -8,7 +8,7 @@
 namespace pmj {
 
 std::optional<ScreenSpace> parse_screen_space(std::string_view name) {
-  for (ScreenSpace s : {ScreenSpace::independent, ScreenSpace::blocks, ScreenSpace::blue_noise})
+  for (ScreenSpace s : all_screen_spaces)
     if (screen_space_name(s) == name) return s;
   return std::nullopt;
 }

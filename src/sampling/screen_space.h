@@ -22,6 +22,7 @@
 // each coordinate (Georgiev and Fajardo 2016 use one mask per dimension the same way).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -30,6 +31,7 @@
 namespace pmj {
 
 enum class ScreenSpace { independent, blocks, blue_noise };
+inline constexpr std::array all_screen_spaces{ScreenSpace::independent, ScreenSpace::blocks, ScreenSpace::blue_noise};
 
 std::optional<ScreenSpace> parse_screen_space(std::string_view name);
 std::string_view screen_space_name(ScreenSpace screen);
