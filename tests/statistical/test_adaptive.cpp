@@ -7,8 +7,8 @@
 #include <tbb/global_control.h>
 
 #include "render/adaptive.h"
-#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
+#include "support/gltf_builder.h"
 
 namespace pmj {
 namespace {

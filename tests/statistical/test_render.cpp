@@ -7,10 +7,10 @@
 #include <tbb/global_control.h>
 
 #include "bench/lane_wavefront.h"
-#include "support/gltf_builder.h"
 #include "film/exr_file.h"
 #include "render/gltf_scene.h"
 #include "render/renderer.h"
+#include "support/gltf_builder.h"
 #include "support/sequence_sampling.h"
 
 namespace pmj {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
+#include "support/gltf_builder.h"
 
 namespace pmj {
 namespace {

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "samplers/hash.h"
 #include "render/ray_tracer.h"
+#include "samplers/hash.h"
 
 namespace pmj {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <sstream>
 
-#include "support/gltf_builder.h"
 #include "render/gltf_scene.h"
 #include "render/lights.h"
+#include "support/gltf_builder.h"
 
 namespace pmj {
 namespace {
