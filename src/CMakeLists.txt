@@ -14,6 +14,7 @@ target_link_libraries(pmjtrace_sampling PUBLIC samplers)
 # The film and its files. OpenImageIO is linked for the PNG preview alone; processes that do
 # not call it do not load it (--as-needed), which saves ~0.18 s at every start.
 add_library(pmjtrace_film STATIC
+  film/atomic_file.cpp
   film/exr_file.cpp
   film/metadata.cpp
   film/pixel_estimates.cpp
@@ -23,6 +24,7 @@ target_link_libraries(pmjtrace_film PUBLIC pmjtrace_sampling OpenEXR::OpenEXR gl
 # The renderer: scene loading, lights, the integrator, passes, adaptive sampling.
 add_library(pmjtrace_render STATIC
   render/adaptive.cpp
+  render/gltf_file.cpp
   render/gltf_scene.cpp
   render/image_decoding.cpp
   render/lights.cpp

@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help) and gives its own codes, 105 and up: every
+    // error of the command line is 2, as any other error.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const pmj::ExitStatus& e) {
     return e.status;
   } catch (const std::exception& e) {

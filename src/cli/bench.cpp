@@ -18,7 +18,7 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->check(sequence_validator());
   cmd->add_option("--seconds", o->seconds, "Minimum seconds per measurement")
-      ->check(CLI::Range(0.001, 60.0))
+      ->check(finite_range(0.001, 60.0))
       ->capture_default_str();
   cmd->callback([o] { run_sequence_bench(o->sequences, o->seconds); });
 }

@@ -27,7 +27,7 @@ void add_bench_render_command(CLI::App& app) {
   cmd->add_option("--threads", o->bench.threads, "Threads of the parallel renderer timing (0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seconds", o->bench.seconds, "Minimum seconds per timing")
-      ->check(CLI::Range(0.001, 60.0))
+      ->check(finite_range(0.001, 60.0))
       ->capture_default_str();
   cmd->add_option("--sequences", o->bench.sequences, "Sequences whose share of render time drawing samples is measured")
       ->delimiter(',')
@@ -36,6 +36,7 @@ void add_bench_render_command(CLI::App& app) {
   cmd->callback([o] {
     RenderBenchOptions bench = o->bench;
     std::tie(bench.width, bench.height) = parse_resolution(o->resolution);
+    check_memory_for(bench.width, bench.height);
     run_render_bench(bench);
   });
 }

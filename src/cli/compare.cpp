@@ -1,13 +1,13 @@
 // `pmjtrace compare`: options in, the experiment (analysis/compare.h), its rows out as a
 // table and, if asked, as CSV.
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include "analysis/compare.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "film/atomic_file.h"
 
 namespace pmj {
 
@@ -34,10 +34,8 @@ void print_rows(const CompareResult& result, uint32_t seeds) {
                 r.debiased_measured_allocation_ratio);
 }
 
-// Written beside the target and renamed over it, as the EXRs are.
 void write_csv(const std::string& path, const CompareSettings& o, const CompareResult& result) {
-  const std::string temporary = path + ".partial";
-  {
+  write_atomically(path, "", [&](const std::string& temporary) {
     std::ofstream out(temporary);
     out << "scene,sequence,spp,seeds,rmse_mean,rmse_std,seconds_mean,samples_per_s,cpu_seconds_mean,reference_rmse,"
            "blurred_rmse_mean,blurred_rmse_std,low_frequency_power_mean,low_frequency_power_std,error_rate,"
@@ -50,9 +48,8 @@ void write_csv(const std::string& path, const CompareSettings& o, const CompareR
           << r.low_frequency_power_mean << ',' << r.low_frequency_power_std << ',' << r.error_rate << ','
           << r.best_allocation_ratio << ',' << r.debiased_allocation_ratio << ',' << r.measured_allocation_ratio
           << ',' << r.debiased_measured_allocation_ratio << '\n';
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-  std::filesystem::rename(temporary, path);
+    if (!out) throw std::runtime_error("the CSV");
+  });
 }
 
 }  // namespace
@@ -102,7 +99,7 @@ void add_compare_command(CLI::App& app) {
                   "Also render adaptively with these thresholds (up to the largest --spp); their rows give the "
                   "mean spp")
       ->delimiter(',')
-      ->check(CLI::Range(1e-9, 1e9));
+      ->check(finite_range(1e-9, 1e9));
   add_adaptive_options(*cmd, s.min_spp, s.adaptive_pool, o->adaptive_rule);
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] {

@@ -105,7 +105,7 @@ void add_integrate_command(CLI::App& app) {
       ->check(CLI::Range(1u, 1u << 24))
       ->capture_default_str();
   cmd->add_option("--angle", o->angle, "Angle of the 'edge' function's line, in degrees")
-      ->check(CLI::Range(-360.0, 360.0))
+      ->check(finite_range(-360.0, 360.0))
       ->capture_default_str();
   cmd->add_option("--points", o->points_file,
                   "Integrate the point sets of FILE ('x y' lines, sets separated by blank lines) "

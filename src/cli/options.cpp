@@ -1,10 +1,14 @@
 #include "cli/options.h"
 
 #include <charconv>
+#include <fstream>
+#include <limits>
+#include <cmath>
 #include <cstdint>
 #include <regex>
 #include <stdexcept>
 
+#include "film/film.h"
 #include "render/adaptive.h"
 #include "samplers/sequence.h"
 
@@ -30,6 +34,34 @@ std::pair<int, int> parse_resolution(const std::string& text) {
   return {w, h};
 }
 
+namespace {
+
+// MemAvailable of /proc/meminfo, in bytes; 0 where it cannot be read.
+uint64_t available_memory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  uint64_t kib;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+}  // namespace
+
+void check_memory_for(int width, int height) {
+  // Per pixel: the film's exact sums; 32 planes of 4 bytes while its EXR is written; an
+  // adaptive pass's mean, variances and count (80 bytes) and error (4).
+  constexpr uint64_t bytes_per_pixel = sizeof(PixelSums) + 32 * 4 + 84;
+  const uint64_t needed = uint64_t(width) * uint64_t(height) * bytes_per_pixel, available = available_memory();
+  if (available > 0 && needed > available)
+    throw std::runtime_error("--res " + std::to_string(width) + "x" + std::to_string(height) + ": a render this size needs " +
+                             std::to_string(needed >> 20) + " MiB (" + std::to_string(bytes_per_pixel) +
+                             " bytes per pixel), more than the " + std::to_string(available >> 20) +
+                             " MiB of memory available");
+}
+
 CLI::Validator multiple_of_four_validator() {
   return CLI::Validator([](std::string& t) -> std::string { return std::stoul(t) % 4 ? "must be a multiple of 4" : ""; },
                         "MULTIPLE OF 4");
@@ -52,6 +84,17 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<in
                      "the larger of its own error and the window's mean (default 1); least-squares: the window sets "
                      "the sequence's gain over independent samples (default 4)")
       ->check(CLI::Range(0, 8));
+}
+
+CLI::Validator finite_range(double min, double max) {
+  const CLI::Range range(min, max);
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        double value;
+        if (CLI::detail::lexical_cast(text, value) && std::isnan(value)) return "must be a number, got '" + text + "'";
+        return range(text);
+      },
+      range.get_description());
 }
 
 CLI::Validator seed_validator() {

@@ -31,6 +31,11 @@ CLI::Validator sequence_validator();
 // "WIDTHxHEIGHT" with both in 1..16384; throws naming --res otherwise.
 std::pair<int, int> parse_resolution(const std::string& text);
 
+// Throws naming --res when an image of width x height would need more memory than the
+// machine has available: the film, the EXR's planes while it is written, and adaptive
+// sampling's per-pixel estimates.
+void check_memory_for(int width, int height);
+
 // A validator for sample counts that keep the two classes equal: multiples of 4.
 CLI::Validator multiple_of_four_validator();
 
@@ -38,6 +43,10 @@ CLI::Validator multiple_of_four_validator();
 // adaptively.
 // `pool_radius` stays empty unless given: each rule has its own (default_pool_radius).
 void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule);
+
+// CLI::Range for floating-point options that also refuses NaN, which passes CLI::Range
+// (every comparison with it is false).
+CLI::Validator finite_range(double min, double max);
 
 // A validator for seeds: non-negative integers (CLI11 would wrap "-3" around silently).
 CLI::Validator seed_validator();

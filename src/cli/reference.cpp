@@ -106,10 +106,10 @@ void add_reference_commands(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--alpha", o->settings.alpha, "Family-wise significance over the pixels")
-      ->check(CLI::Range(1e-12, 0.5))
+      ->check(finite_range(1e-12, 0.5))
       ->capture_default_str();
   cmd->add_option("--min-pixel-pass", o->settings.min_pixel_pass, "Share of pixels that must pass")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--failure-dir", o->failure_dir, "On failure, write the image, the reference and the error here");
   cmd->callback([o] { check(*o); });

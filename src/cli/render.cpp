@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "film/atomic_file.h"
 #include "film/exr_file.h"
 #include "film/png_preview.h"
 #include "render/adaptive.h"
@@ -263,12 +264,16 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
 void run_render(RenderOptions o) {
   std::optional<Resumed> resumed;
   if (!o.resume.empty()) resumed.emplace(resume_film(o));
-  auto [width, height] = parse_resolution(o.resolution);  // checked before the scene loads
+  // The options that can be checked before the scene loads are.
+  auto [width, height] = parse_resolution(o.resolution);
+  for (const std::string& output : {o.output, o.png, o.png_spp})
+    if (!output.empty()) check_output_path(output);
   Scene scene = load_scene(o);
   if (!o.gave_resolution && !resumed && scene.camera.aspect > 0) {
     height = 512;
     width = std::clamp(int(std::lround(512 * scene.camera.aspect)), 1, 16384);
   }
+  check_memory_for(width, height);
   Sequence sequence = make_sequence(o.sequence, o.seed);
   if (o.pairing.empty()) o.pairing = pairing_name(default_pairing(sequence));
   const SampleLayout layout = sample_layout(o);
@@ -313,9 +318,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   cmd->add_option("-o,--output", o->output, "Output EXR")->capture_default_str();
   cmd->add_option("--png", o->png, "Also write an sRGB PNG preview");
-  cmd->add_option("--exposure", o->exposure, "Exposure of the PNG preview, in stops")->check(CLI::Range(-30.0f, 30.0f));
+  cmd->add_option("--exposure", o->exposure, "Exposure of the PNG preview, in stops")->check(finite_range(-30.0, 30.0));
   cmd->add_option("--time-limit", o->time_limit, "Stop after the pass that passes this many seconds")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(finite_range(0.0, 1e9));
   cmd->add_option("--camera", o->camera, "Camera node or camera name (default: the first)");
   cmd->add_option("--shutter", o->shutter,
                   "Shutter interval OPEN,CLOSE in animation seconds (default: the camera node's "
@@ -338,7 +343,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--adaptive", o->adaptive,
                   "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "
                   "over the square root of brightness, as Cycles' noise threshold below 1) falls below this")
-      ->check(CLI::Range(1e-9, 1e9));
+      ->check(finite_range(1e-9, 1e9));
   cmd->add_option("--max-spp", o->max_spp, "Adaptive: most samples a pixel gets (default: --spp)")
       ->check(CLI::Range(4u, 1u << 24));
   add_adaptive_options(*cmd, o->min_spp, o->adaptive_pool, o->adaptive_rule);

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <stdexcept>
-#include <system_error>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -14,6 +12,8 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfRgba.h>
+
+#include "film/atomic_file.h"
 
 namespace pmj {
 
@@ -67,26 +67,15 @@ Imf::FrameBuffer frame_buffer(Planes& p, int width) {
 
 uint32_t float_bits(double v) { return std::bit_cast<uint32_t>(float(v)); }
 
-// Written beside the target under a temporary name and renamed over it.
-void write_atomically(const std::string& path, Imf::Header& header, const Imf::FrameBuffer& frame) {
+void write_exr_atomically(const std::string& path, Imf::Header& header, const Imf::FrameBuffer& frame) {
   // PIZ (wavelet and Huffman) over ZIP: on a render's float state layers, which deflate
   // hardly shrinks, it writes smaller files in less time.
   header.compression() = Imf::PIZ_COMPRESSION;
-  std::string temporary = path + ".partial";
-  try {
+  write_atomically(path, "", [&](const std::string& temporary) {
     Imf::OutputFile file(temporary.c_str(), header);
     file.setFrameBuffer(frame);
     file.writePixels(header.dataWindow().max.y - header.dataWindow().min.y + 1);
-  } catch (const std::exception& e) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write: " + e.what());
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write: " + ec.message());
-  }
+  });
 }
 
 // The size of a file's data window, which must start at the origin.
@@ -131,7 +120,7 @@ void write_exr(const std::string& path, const Film& film, const RenderMetadata& 
   Imf::Header header(film.width, film.height);
   for (size_t k = 0; k < planes.names.size(); ++k) header.channels().insert(planes.names[k], Imf::Channel(planes.types[k]));
   write_metadata(metadata, header);
-  write_atomically(path, header, frame_buffer(planes, film.width));
+  write_exr_atomically(path, header, frame_buffer(planes, film.width));
 }
 
 RenderFile read_exr_state(const std::string& path) {
@@ -207,7 +196,7 @@ void write_reference_exr(const std::string& path, const PixelEstimates& image, c
   frame.insert("spp", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(samples.data()), sizeof(uint32_t),
                                  sizeof(uint32_t) * size_t(image.width)));
   write_metadata(metadata, header);
-  write_atomically(path, header, frame);
+  write_exr_atomically(path, header, frame);
 }
 
 PixelEstimates read_pixel_estimates(const std::string& path) {
@@ -275,7 +264,7 @@ void write_float_exr(const std::string& path, int width, int height, const std::
     frame.insert(names[k], Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(planes[k].data())),
                                       sizeof(float), sizeof(float) * size_t(width)));
   }
-  write_atomically(path, header, frame);
+  write_exr_atomically(path, header, frame);
 }
 
 }  // namespace pmj

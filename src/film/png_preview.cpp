@@ -4,26 +4,22 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <stdexcept>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "film/atomic_file.h"
+
 namespace pmj {
 
 namespace {
 
-// OIIO writes beside the target, then the file is renamed over it.
 void write_png_atomically(const std::string& path, const OIIO::ImageBuf& image, const char* what) {
-  std::string temporary = path + ".partial.png";
-  if (image.has_error() || !image.write(temporary, OIIO::TypeDesc::UINT8)) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write the " + what + ": " + image.geterror());
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot write the " + what + ": " + ec.message());
+  write_atomically(path, ".png", [&](const std::string& temporary) {
+    if (image.has_error() || !image.write(temporary, OIIO::TypeDesc::UINT8))
+      throw std::runtime_error("the " + std::string(what) + ": " + image.geterror());
+  });
 }
 
 }  // namespace

@@ -15,81 +15,14 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
 
+#include "render/geometry.h"
+#include "render/gltf_file.h"
+
 namespace pmj {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// The folder external files must come from, shared with tinygltf's callbacks.
-struct FileAccess {
-  fs::path folder;
-  std::string scene_file;
-  std::string refusal;  // why the last read was refused, for the error message
-};
-
-// A relative URI inside the scene's folder, or a reason to refuse it.
-std::string check_relative_uri(const std::string& uri) {
-  if (uri.find(':') != std::string::npos && uri.rfind("data:", 0) != 0)
-    return "URI scheme not allowed (only relative files and data URIs): '" + uri + "'";
-  fs::path p(uri);
-  if (p.is_absolute() || (!uri.empty() && (uri[0] == '/' || uri[0] == '\\')))
-    return "absolute path not allowed: '" + uri + "'";
-  for (const auto& part : p)
-    if (part == "..") return "'..' not allowed in '" + uri + "'";
-  return {};
-}
-
-// tinygltf asks about "folder/uri"; the checks apply to the URI as written. Returns false,
-// and records why, when the URI is refused.
-bool allowed(const std::string& path, FileAccess& access) {
-  if (path == access.scene_file) return true;
-  std::string uri = path;
-  std::string prefix = access.folder.string();
-  if (!prefix.empty() && uri.rfind(prefix + "/", 0) == 0) uri = uri.substr(prefix.size() + 1);
-  if (std::string reason = check_relative_uri(uri); !reason.empty()) {
-    if (access.refusal.empty()) access.refusal = reason;
-    return false;
-  }
-  return true;
-}
-
-bool file_exists(const std::string& path, void* user) {
-  auto& access = *static_cast<FileAccess*>(user);
-  std::error_code ec;
-  return allowed(path, access) && fs::is_regular_file(path, ec);
-}
-
-// No shell expansion of any kind: the path is used as written.
-std::string keep_path(const std::string& path, void*) { return path; }
-
-bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  auto& access = *static_cast<FileAccess*>(user);
-  if (!allowed(path, access)) {
-    if (err) *err = access.refusal;
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (err) *err = "cannot read '" + path + "'";
-    return false;
-  }
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return true;
-}
-
-bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-  if (err) *err = "writing is not allowed";
-  return false;
-}
-
-// Images are decoded by the renderer's decoder, not by tinygltf: keep the encoded bytes.
-bool keep_image_undecoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                          const unsigned char* bytes, int size, void*) {
-  image->image.assign(bytes, bytes + size);
-  image->as_is = true;
-  return true;
-}
 
 class Loader {
  public:
@@ -105,6 +38,7 @@ class Loader {
     int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
     if (model_.scenes.empty()) fail("the file has no scene");
     if (scene_index >= int(model_.scenes.size())) fail("scene " + std::to_string(scene_index) + " does not exist");
+    check_node_tree(model_.scenes[scene_index]);
     load_animations();
     choose_shutter(options, scene);
     std::vector<glm::mat4> roots(step_times_.size(), glm::mat4(1.0f));
@@ -132,28 +66,7 @@ class Loader {
       warnings_.push_back(text);
   }
 
-  void read_model() {
-    std::error_code ec;
-    if (!fs::is_regular_file(path_, ec)) fail("no such file");
-    FileAccess access{fs::path(path_).parent_path(), path_, {}};
-    tinygltf::TinyGLTF gltf;
-    gltf.SetFsCallbacks({file_exists, keep_path, read_file, refuse_write, &access});
-    gltf.SetImageLoader(keep_image_undecoded, nullptr);
-    std::string err, warn_text;
-    bool binary = fs::path(path_).extension() == ".glb";
-    bool ok = binary ? gltf.LoadBinaryFromFile(&model_, &err, &warn_text, path_)
-                     : gltf.LoadASCIIFromFile(&model_, &err, &warn_text, path_);
-    if (!access.refusal.empty()) fail(access.refusal);
-    if (!ok) {
-      while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-      fail("not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
-    }
-    std::istringstream lines(warn_text);
-    for (std::string line; std::getline(lines, line);)
-      if (!line.empty() && line.find("File not found") == std::string::npos &&
-          line.find("Failed to load external") == std::string::npos)
-        warn(line);
-  }
+  void read_model() { model_ = read_gltf_model(path_, warnings_); }
 
   // --- materials ---
 
@@ -181,6 +94,8 @@ class Loader {
         }
       }
       out.emission = finite_colour(m.emissiveFactor, name + " emissiveFactor") * strength;
+      if (!std::isfinite(out.emission.x) || !std::isfinite(out.emission.y) || !std::isfinite(out.emission.z))
+        fail(name + ": emissiveFactor times emissiveStrength is not finite in single precision");
       if (glm::any(glm::greaterThan(out.albedo, glm::vec3(1.0f))))
         fail(name + ": baseColorFactor above 1 would create energy");
       scene.materials.push_back(out);
@@ -213,8 +128,10 @@ class Loader {
       return -1;
     }
     const auto& image = model_.images[texture.source];
-    std::string image_name = "image " + std::to_string(texture.source) + (image.uri.empty() ? "" : " '" + image.uri + "'");
-    if (image.image.empty()) {
+    std::string image_name =
+        "image " + std::to_string(texture.source) + (image.uri.empty() ? "" : " '" + clipped(image.uri) + "'");
+    const std::vector<unsigned char> encoded = image_bytes(image);
+    if (encoded.empty()) {
       warn(what + ": " + image_name + " cannot be read; using the factor alone");
       return -1;
     }
@@ -225,8 +142,8 @@ class Loader {
     std::string name = image.uri;
     if (name.empty()) name = image.mimeType == "image/jpeg" ? "embedded.jpg" : "embedded.png";
     DecodedImage decoded;
-    if (std::string error = decode_image_(image.image, name, decoded); !error.empty()) {
-      warn(what + ": " + image_name + " cannot be decoded (" + error + "); using the factor alone");
+    if (std::string error = decode_image_(encoded, name, decoded); !error.empty()) {
+      warn(what + ": " + image_name + " cannot be decoded (" + clipped(error, 300) + "); using the factor alone");
       return -1;
     }
     if (decoded.width <= 0 || decoded.height <= 0 || decoded.channels <= 0 ||
@@ -238,11 +155,13 @@ class Loader {
     t.name = image_name;
     t.width = decoded.width;
     t.height = decoded.height;
-    // glTF colour textures are sRGB-encoded; grey images give the same value to R, G, B.
+    // glTF colour textures are sRGB-encoded. Grey images (with or without alpha) give their
+    // one value to R, G and B; alpha is not read.
     t.texels.resize(size_t(t.width) * t.height);
+    const bool grey = decoded.channels < 3;
     for (size_t i = 0; i < t.texels.size(); ++i)
       for (int c = 0; c < 3; ++c) {
-        float v = decoded.values[i * decoded.channels + std::min(c, std::min(decoded.channels, 3) - 1)];
+        float v = decoded.values[i * decoded.channels + (grey ? 0 : c)];
         if (!std::isfinite(v)) fail(image_name + ": texel " + std::to_string(i) + " is not finite");
         t.texels[i][c] = srgb_to_linear(std::clamp(v, 0.0f, 1.0f));
       }
@@ -253,6 +172,16 @@ class Loader {
     }
     scene.textures.push_back(std::move(t));
     return int(scene.textures.size()) - 1;
+  }
+
+  // An image's encoded bytes: from its file or data URI, or from its buffer view (checked
+  // against its buffer when the file was read).
+  std::vector<unsigned char> image_bytes(const tinygltf::Image& image) const {
+    if (image.bufferView < 0) return image.image;
+    if (size_t(image.bufferView) >= model_.bufferViews.size()) return {};
+    const auto& view = model_.bufferViews[size_t(image.bufferView)];
+    const auto& data = model_.buffers[size_t(view.buffer)].data;
+    return {data.begin() + std::ptrdiff_t(view.byteOffset), data.begin() + std::ptrdiff_t(view.byteOffset + view.byteLength)};
   }
 
   static Wrap wrap_mode(int gl) {
@@ -405,12 +334,38 @@ class Loader {
            glm::scale(glm::mat4(1.0f), scale);
   }
 
+  // glTF's nodes form disjoint trees: every node has at most one parent, and a scene's roots
+  // have none. Checked before any is visited, so that a node listed twice (a graph whose
+  // instances double at every level) or a cycle is refused rather than followed.
+  void check_node_tree(const tinygltf::Scene& roots) const {
+    std::vector<int> parent(model_.nodes.size(), -1);
+    auto node_name = [](int i) { return "node " + std::to_string(i); };
+    for (size_t i = 0; i < model_.nodes.size(); ++i)
+      for (int child : model_.nodes[i].children) {
+        if (child < 0 || size_t(child) >= model_.nodes.size())
+          fail(node_name(int(i)) + ": child " + std::to_string(child) + " does not exist");
+        if (size_t(child) == i) fail(node_name(child) + " lists itself as a child");
+        if (parent[size_t(child)] >= 0)
+          fail(node_name(child) + " has two parents (" + node_name(parent[size_t(child)]) + " and " + node_name(int(i)) +
+               "): glTF's node hierarchy is a set of trees, a node has at most one parent");
+        parent[size_t(child)] = int(i);
+      }
+    std::vector<char> listed(model_.nodes.size(), 0);
+    for (int root : roots.nodes) {
+      if (root < 0 || size_t(root) >= model_.nodes.size()) fail("scene: root " + node_name(root) + " does not exist");
+      if (parent[size_t(root)] >= 0)
+        fail("scene: root " + node_name(root) + " is also a child of " + node_name(parent[size_t(root)]));
+      if (listed[size_t(root)]++) fail("scene: root " + node_name(root) + " is listed twice");
+    }
+  }
+
   // `parents` holds the parent's world transform at each step time.
   void visit(int index, const std::vector<glm::mat4>& parents, Scene& scene, const SceneLoadOptions& options,
              int depth) {
-    if (index < 0 || index >= int(model_.nodes.size())) fail("node " + std::to_string(index) + " does not exist");
-    // glTF node graphs are trees; a deeper chain than there are nodes is a cycle.
-    if (depth > int(model_.nodes.size())) fail("node " + std::to_string(index) + " is part of a cycle");
+    // check_node_tree made the hierarchy a set of trees; their depth bounds the recursion.
+    if (depth > max_node_depth)
+      fail("node " + std::to_string(index) + ": the node hierarchy is deeper than " + std::to_string(max_node_depth) +
+           " levels");
     const auto& node = model_.nodes[index];
     std::string name = "node " + std::to_string(index) + (node.name.empty() ? "" : " '" + node.name + "'");
     std::vector<glm::mat4> worlds(parents.size());
@@ -424,11 +379,12 @@ class Loader {
     for (int child : node.children) visit(child, worlds, scene, options, depth + 1);
   }
 
-  // A camera's frame has no scale: keep its rotation and translation.
+  // A camera's frame has no scale: keep its rotation and translation. A zero scale leaves
+  // an axis zero, which check_camera refuses.
   static glm::mat4 camera_frame(const glm::mat4& world) {
-    return glm::mat4(glm::vec4(glm::normalize(glm::vec3(world[0])), 0.0f),
-                     glm::vec4(glm::normalize(glm::vec3(world[1])), 0.0f),
-                     glm::vec4(glm::normalize(glm::vec3(world[2])), 0.0f), world[3]);
+    return glm::mat4(glm::vec4(robust_normalize(glm::vec3(world[0])), 0.0f),
+                     glm::vec4(robust_normalize(glm::vec3(world[1])), 0.0f),
+                     glm::vec4(robust_normalize(glm::vec3(world[2])), 0.0f), world[3]);
   }
 
   void consider_camera(const tinygltf::Node& node, const std::vector<glm::mat4>& worlds, const std::string& name,
@@ -459,43 +415,124 @@ class Loader {
       number("focus_distance", c.focus_distance);
     }
     if (c.aperture_radius > 0 && !(c.focus_distance > 0)) fail(name + ": extras.focus_distance must be positive with an aperture");
+    if (c.aperture_radius > max_lens_extent || c.focus_distance > max_lens_extent)
+      fail(name + ": extras.aperture_radius and extras.focus_distance must be at most " + number(max_lens_extent));
+    for (const glm::mat4& frame : c.steps.empty() ? std::vector<glm::mat4>{c.to_world} : c.steps) {
+      bool usable = true;
+      for (int i = 0; i < 16; ++i) usable = usable && std::isfinite(glm::value_ptr(frame)[i]);
+      for (int axis = 0; axis < 3; ++axis) usable = usable && glm::vec3(frame[axis]) != glm::vec3(0.0f);
+      if (!usable) fail(name + ": its transform has a zero or non-finite scale, which gives the camera no frame");
+      if (!within_scene_bounds(glm::vec3(frame[3]) + glm::vec3(c.aperture_radius)) ||
+          !within_scene_bounds(glm::vec3(frame[3]) - glm::vec3(c.aperture_radius)))
+        fail(name + ": the camera (with its lens) lies beyond the " + number(max_coordinate) + " units rays can reach");
+    }
     scene.camera = c;
     camera_found_ = true;
   }
 
   // --- accessors ---
 
-  // A validated view of an accessor's elements: `count` elements of `components` values.
+  // An accessor's elements, checked: `count` elements of `components` values, element i at
+  // data + i * stride. Sparse accessors are made dense in `owned`.
   struct View {
     const unsigned char* data;
     size_t stride, count;
     int component_type, components;
+    std::vector<unsigned char> owned;
   };
+
+  // An accessor without a buffer view holds zeros (and its sparse values) that no bytes of
+  // the file back: at most this many elements, so that a count cannot allocate what the file
+  // never held.
+  static constexpr uint64_t max_unbacked_elements = uint64_t(1) << 20;
+
+  // `count` elements of `element` bytes every `stride` from byte `offset` of buffer view
+  // `view`, all inside it: in arithmetic that cannot wrap, whatever the numbers.
+  const unsigned char* elements_in_view(int view, uint64_t offset, uint64_t count, uint64_t element, uint64_t stride,
+                                        const std::string& name) const {
+    if (view < 0 || size_t(view) >= model_.bufferViews.size())
+      fail(name + ": bufferView " + std::to_string(view) + " does not exist");
+    const auto& bv = model_.bufferViews[size_t(view)];
+    const uint64_t length = bv.byteLength;
+    if (offset > length || element > length - offset || (count - 1) > (length - offset - element) / stride)
+      fail(name + ": " + std::to_string(count) + " elements of " + std::to_string(element) + " bytes every " +
+           std::to_string(stride) + " from byteOffset " + std::to_string(offset) + " run past the " +
+           std::to_string(length) + " bytes of bufferView " + std::to_string(view));
+    // check_buffer_views put the view inside its buffer.
+    return model_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + offset;
+  }
 
   View accessor(int index, const std::string& what, std::initializer_list<int> types, int components) {
     std::string name = what + " (accessor " + std::to_string(index) + ")";
     if (index < 0 || index >= int(model_.accessors.size())) fail(name + ": does not exist");
     const auto& a = model_.accessors[index];
-    if (a.sparse.isSparse) fail(name + ": sparse accessors are not supported");
     if (std::find(types.begin(), types.end(), a.componentType) == types.end())
       fail(name + ": component type " + std::to_string(a.componentType) + " not allowed here");
     int n = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     if (n != components) fail(name + ": has " + std::to_string(n) + " components, expected " + std::to_string(components));
-    if (a.bufferView < 0 || a.bufferView >= int(model_.bufferViews.size())) fail(name + ": has no valid bufferView");
-    const auto& bv = model_.bufferViews[a.bufferView];
-    if (bv.buffer < 0 || bv.buffer >= int(model_.buffers.size())) fail(name + ": bufferView has no valid buffer");
-    const auto& buffer = model_.buffers[bv.buffer].data;
-    uint64_t element = uint64_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * n;
-    uint64_t stride = bv.byteStride ? bv.byteStride : element;
-    if (stride < element) fail(name + ": byteStride smaller than an element");
-    uint64_t count = a.count;
-    if (count == 0 || count > (uint64_t(1) << 31)) fail(name + ": count " + std::to_string(count) + " out of range");
-    // All in 64 bits: nothing here can overflow for inputs below 2^31 elements.
-    uint64_t needed = uint64_t(a.byteOffset) + stride * (count - 1) + element;
-    if (uint64_t(bv.byteOffset) + bv.byteLength > buffer.size())
-      fail(name + ": bufferView " + std::to_string(a.bufferView) + " runs past the end of its buffer");
-    if (needed > bv.byteLength) fail(name + ": runs past the end of bufferView " + std::to_string(a.bufferView));
-    return {buffer.data() + bv.byteOffset + a.byteOffset, size_t(stride), size_t(count), a.componentType, n};
+    const uint64_t element = uint64_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * n;
+    const uint64_t count = a.count;
+    if (count == 0) fail(name + ": count is 0");
+    View v{nullptr, size_t(element), size_t(0), a.componentType, n, {}};
+    if (a.bufferView >= 0) {
+      if (size_t(a.bufferView) >= model_.bufferViews.size())
+        fail(name + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
+      const uint64_t view_stride = model_.bufferViews[size_t(a.bufferView)].byteStride;
+      const uint64_t stride = view_stride ? view_stride : element;
+      if (stride < element) fail(name + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+      v.data = elements_in_view(a.bufferView, a.byteOffset, count, element, stride, name);
+      v.stride = size_t(stride);
+    } else if (!a.sparse.isSparse) {
+      fail(name + ": has neither a bufferView nor sparse values");
+    } else if (count > max_unbacked_elements) {
+      fail(name + ": count " + std::to_string(count) + " without a bufferView exceeds " +
+           std::to_string(max_unbacked_elements));
+    }
+    v.count = size_t(count);
+    if (a.sparse.isSparse) densify_sparse(a, name, v);
+    return v;
+  }
+
+  // The accessor's elements copied tightly into `v.owned`, with its sparse substitutions.
+  void densify_sparse(const tinygltf::Accessor& a, const std::string& name, View& v) const {
+    const size_t element = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * size_t(v.components);
+    std::vector<unsigned char> dense(v.count * element, 0);
+    if (v.data)
+      for (size_t i = 0; i < v.count; ++i) std::memcpy(&dense[i * element], v.data + i * v.stride, element);
+    const auto& sparse = a.sparse;
+    if (sparse.count < 1 || uint64_t(sparse.count) > v.count)
+      fail(name + ": sparse count " + std::to_string(sparse.count) + " is outside 1.." + std::to_string(v.count));
+    const int index_type = sparse.indices.componentType;
+    if (index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail(name + ": sparse indices have component type " + std::to_string(index_type));
+    if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) fail(name + ": a sparse byteOffset is negative");
+    const uint64_t index_size = uint64_t(tinygltf::GetComponentSizeInBytes(uint32_t(index_type)));
+    const unsigned char* indices = elements_in_view(sparse.indices.bufferView, uint64_t(sparse.indices.byteOffset),
+                                                    uint64_t(sparse.count), index_size, index_size, name + " sparse indices");
+    const unsigned char* values = elements_in_view(sparse.values.bufferView, uint64_t(sparse.values.byteOffset),
+                                                   uint64_t(sparse.count), element, element, name + " sparse values");
+    for (size_t k = 0; k < size_t(sparse.count); ++k) {
+      const uint32_t i = read_index(indices + k * index_size, index_type);
+      if (i >= v.count)
+        fail(name + ": sparse index " + std::to_string(i) + " is not below the count " + std::to_string(v.count));
+      std::memcpy(&dense[size_t(i) * element], values + k * element, element);
+    }
+    v.owned = std::move(dense);
+    v.data = v.owned.data();
+    v.stride = element;
+  }
+
+  static uint32_t read_index(const unsigned char* p, int component_type) {
+    if (component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) return *p;
+    if (component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      uint16_t s;
+      std::memcpy(&s, p, 2);
+      return s;
+    }
+    uint32_t value;
+    std::memcpy(&value, p, 4);
+    return value;
   }
 
   // The texture coordinate sets the primitive's material reads, as float pairs.
@@ -553,11 +590,7 @@ class Loader {
                       1);
     std::vector<uint32_t> out(v.count);
     for (size_t i = 0; i < v.count; ++i) {
-      const unsigned char* p = v.data + i * v.stride;
-      uint32_t value = 0;
-      if (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) value = *p;
-      else if (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { uint16_t s; std::memcpy(&s, p, 2); value = s; }
-      else std::memcpy(&value, p, 4);
+      const uint32_t value = read_index(v.data + i * v.stride, v.component_type);
       if (value >= vertex_count)
         fail(what + " (accessor " + std::to_string(index) + "): index " + std::to_string(value) + " at " +
              std::to_string(i) + " is not below the vertex count " + std::to_string(vertex_count));
@@ -594,10 +627,21 @@ class Loader {
         if (local_normals.size() != local.size()) fail(name + ": NORMAL and POSITION counts differ");
       }
       // World positions and normals at each step; a static mesh keeps step 0 only.
-      for (size_t k = 0; k < (moving ? worlds.size() : 1); ++k) {
+      const size_t steps = moving ? worlds.size() : 1;
+      scene_vertices_ += uint64_t(local.size()) * steps;
+      if (scene_vertices_ > max_scene_vertices)
+        fail(name + " (in " + node_name + "): the scene's instances hold more than " +
+             std::to_string(max_scene_vertices) + " vertices");
+      for (size_t k = 0; k < steps; ++k) {
         std::vector<glm::vec3> positions(local.size()), normals(local_normals.size());
         glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(worlds[k])));
-        for (size_t i = 0; i < local.size(); ++i) positions[i] = glm::vec3(worlds[k] * glm::vec4(local[i], 1.0f));
+        for (size_t i = 0; i < local.size(); ++i) {
+          positions[i] = glm::vec3(worlds[k] * glm::vec4(local[i], 1.0f));
+          if (!within_scene_bounds(positions[i]))
+            fail(name + " POSITION (in " + node_name + "): vertex " + std::to_string(i) + " lies at (" +
+                 number(positions[i].x) + ", " + number(positions[i].y) + ", " + number(positions[i].z) +
+                 "), beyond the " + number(max_coordinate) + " units rays can reach");
+        }
         for (size_t i = 0; i < local_normals.size(); ++i) {
           glm::vec3 n = normal_matrix * local_normals[i];
           normals[i] = glm::length(n) > 0 ? glm::normalize(n) : glm::vec3(0.0f);  // zero: use the face's
@@ -615,7 +659,7 @@ class Loader {
       for (size_t t = 0; t < idx.size(); t += 3) {
         glm::uvec3 tri = flips ? glm::uvec3(idx[t], idx[t + 2], idx[t + 1]) : glm::uvec3(idx[t], idx[t + 1], idx[t + 2]);
         glm::vec3 e1 = out.positions[tri.y] - out.positions[tri.x], e2 = out.positions[tri.z] - out.positions[tri.x];
-        if (!(glm::length(glm::cross(e1, e2)) > 0)) { ++degenerate; continue; }
+        if (!(robust_length(glm::cross(e1, e2)) > 0)) { ++degenerate; continue; }
         out.triangles.push_back(tri);
       }
       if (degenerate) warn(name + ": " + std::to_string(degenerate) + " zero-area triangles dropped");
@@ -642,11 +686,32 @@ class Loader {
     float distance = radius / std::sin(0.5f * c.yfov);
     c.to_world = glm::translate(glm::mat4(1.0f), centre + glm::vec3(0, 0, distance));
     c.focus_distance = distance;
+    if (!within_scene_bounds(glm::vec3(c.to_world[3])))
+      throw SceneError(scene.source + ": the scene is too large for a camera to frame it (give it a camera)");
     return c;
   }
 
+  // A thin lens's radius and focus distance at most: the focus point of a ray at the image's
+  // edge (up to ~1e6 times the focus distance, at a wide view and aspect) stays inside
+  // max_coordinate, and its length's square inside float.
+  static constexpr float max_lens_extent = 1e12f;
+
+  static std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v);
+    return text;
+  }
+
+  // Deeper hierarchies than real scenes have (a few tens) would only deepen the recursion.
+  static constexpr int max_node_depth = 1000;
+  // Vertices over every instance and motion step, at most: 3 GiB of positions, far more than
+  // the renderer's memory holds with its BVH, so that a mesh instanced by many nodes cannot
+  // allocate without end.
+  static constexpr uint64_t max_scene_vertices = uint64_t(1) << 28;
+
   std::string path_;
   std::vector<std::string>& warnings_;
+  uint64_t scene_vertices_ = 0;
   tinygltf::Model model_;
   uint32_t default_material_ = 0;
   bool camera_found_ = false;

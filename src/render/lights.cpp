@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "render/geometry.h"
 #include "render/spherical_triangle.h"
 #include "render/warps.h"
 
@@ -54,7 +55,7 @@ size_t find_interval(const double* begin, const double* end, double u) {
 }  // namespace
 
 Lights::Shape::Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2)
-    : p0(p0), edge1(edge1), edge2(edge2), normal(glm::normalize(cross())), area(0.5f * glm::length(cross())) {
+    : p0(p0), edge1(edge1), edge2(edge2), normal(robust_normalize(cross())), area(0.5f * robust_length(cross())) {
   const glm::dvec3 a(p0), b = a + glm::dvec3(edge1), c = a + glm::dvec3(edge2);
   centroid = (a + b + c) / 3.0;
   radius = std::sqrt(std::max({glm::dot(a - centroid, a - centroid), glm::dot(b - centroid, b - centroid),

@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 
+#include "render/geometry.h"
 #include "render/ray_tracer.h"
 #include "render/scene.h"
 
@@ -22,7 +23,7 @@ struct PathVertex {
 inline PathVertex path_vertex(const Mesh& mesh, const Hit& hit, glm::vec3 direction, float time) {
   const glm::uvec3 tri = mesh.triangles[hit.triangle];
   const glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
-  const glm::vec3 ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  const glm::vec3 ng = face_normal(p0, p1, p2);
   const float cos_out = -glm::dot(ng, direction);
   return {tri, (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2, ng, cos_out > 0 ? ng : -ng, cos_out,
           vertex_magnitude(p0, p1, p2)};

@@ -1,5 +1,6 @@
 #include "render/ray_tracer.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -52,6 +53,7 @@ RayTracer::~RayTracer() {
 }
 
 bool RayTracer::intersect(glm::vec3 o, glm::vec3 d, Hit& hit, float t_max, float time) const {
+  if (!traceable(o, d, t_max)) return false;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
@@ -69,6 +71,7 @@ bool RayTracer::intersect(glm::vec3 o, glm::vec3 d, Hit& hit, float t_max, float
 }
 
 bool RayTracer::occluded(glm::vec3 o, glm::vec3 d, float t_max, float time) const {
+  if (!traceable(o, d, t_max)) return true;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray{};
@@ -80,6 +83,15 @@ bool RayTracer::occluded(glm::vec3 o, glm::vec3 d, float t_max, float time) cons
   ray.mask = ~0u;
   rtcOccluded1(scene_, &context, &ray);
   return ray.tfar < 0.0f;  // Embree marks an occluded ray with tfar = -inf
+}
+
+bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max) {
+  // Embree's own test (Ray::valid), whose failure Debian's build turns into an abort.
+  constexpr float embree_large = 1.844e18f;
+  auto small = [](glm::vec3 v) {
+    return std::abs(v.x) <= embree_large && std::abs(v.y) <= embree_large && std::abs(v.z) <= embree_large;
+  };
+  return small(origin) && small(direction) && !std::isnan(t_max);
 }
 
 float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {

@@ -29,7 +29,7 @@ class RayTracer {
   RayTracer& operator=(const RayTracer&) = delete;
 
   // The closest hit along origin + t direction, t in (0, t_max), at normalised shutter
-  // time `time`; false if none.
+  // time `time`; false if none, or if the ray is not traceable.
   bool intersect(glm::vec3 origin, glm::vec3 direction, Hit& hit,
                  float t_max = std::numeric_limits<float>::infinity(), float time = 0.0f) const;
   bool occluded(glm::vec3 origin, glm::vec3 direction, float t_max, float time = 0.0f) const;
@@ -47,6 +47,11 @@ class RayTracer {
   RTCDevice device_;
   RTCScene scene_;
 };
+
+// Whether Embree accepts the ray: finite, every coordinate within about 1.8e18. The loader
+// keeps scenes inside that (geometry.h); this is the last guard, for what arithmetic on
+// the way could still make of a ray. An untraceable ray hits nothing and is occluded.
+bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max);
 
 // The largest coordinate magnitude of a triangle's vertices: the scale of the rounding
 // error in a point interpolated on it, and in Embree's intersection test against it.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "render/geometry.h"
 #include "render/gltf_scene.h"
 #include "support/gltf_builder.h"
 
@@ -39,8 +40,9 @@ class SceneLoading : public testing::Test {
     return load_gltf_scene(dir.file(name, json), {}, warnings);
   }
   // Loading fails with a SceneError whose message names the file and contains `expected`.
-  void expect_error(const std::string& json, const std::string& expected) {
-    std::string path = dir.file("bad.gltf", json);
+  void expect_error(const std::string& json, const std::string& expected) { expect_error_in("bad.gltf", json, expected); }
+  void expect_error_in(const std::string& name, const std::string& contents, const std::string& expected) {
+    std::string path = dir.file(name, contents);
     try {
       load_gltf_scene(path, {}, warnings);
       ADD_FAILURE() << "loaded without error; expected '" << expected << "'";
@@ -101,16 +103,16 @@ TEST_F(SceneLoading, NoLight) {
 
 TEST_F(SceneLoading, AccessorPastItsBufferView) {
   expect_error(replaced(good_json(), R"("count":4,"type":"VEC3")", R"("count":40,"type":"VEC3")"),
-               "runs past the end of bufferView");
+               "run past the 48 bytes of bufferView 0");
 }
 
 TEST_F(SceneLoading, MissingMaterial) {
   expect_error(replaced(good_json(), R"("material":1})", R"("material":7})"), "material 7 does not exist");
 }
 
-TEST_F(SceneLoading, NodeCycle) {
+TEST_F(SceneLoading, NodeThatIsItsOwnChild) {
   expect_error(replaced(good_json(), R"({"name":"mesh1","mesh":1})", R"({"name":"mesh1","mesh":1,"children":[1]})"),
-               "cycle");
+               "node 1 lists itself as a child");
 }
 
 TEST_F(SceneLoading, UnsupportedPrimitiveModeIsSkippedWithAWarning) {
@@ -171,6 +173,112 @@ TEST_F(ExternalBuffers, ShellSyntaxIsNotExpanded) {
   // wordexp would turn this into a home-folder path; used literally it does not exist.
   expect_error(with_buffer_uri("~/$(touch pwned).bin"), "not a valid glTF file");
   EXPECT_FALSE(std::filesystem::exists("pwned"));
+}
+
+// Hostile files: each class of input that once crashed, aborted, hung or read out of bounds.
+class HostileScene : public SceneLoading {
+ protected:
+  // The good scene's JSON with its first accessor (the floor's POSITION) given `extra`
+  // properties, e.g. a byteOffset.
+  std::string with_first_accessor(const std::string& extra) {
+    return replaced(good_json(), R"("accessors":[{"bufferView":0,)", R"("accessors":[{"bufferView":0,)" + extra + ",");
+  }
+  std::string with_first_node(const std::string& extra) {
+    return replaced(good_json(), R"({"name":"mesh0","mesh":0)", R"({"name":"mesh0","mesh":0,)" + extra);
+  }
+};
+
+TEST_F(HostileScene, AccessorOffsetsThatWrapAreRefused) {
+  expect_error(with_first_accessor(R"("byteOffset":18446744073709551608)"), "run past");
+  expect_error(with_first_accessor(R"("byteOffset":18446744073709551604)"), "run past");
+}
+
+TEST_F(HostileScene, ViewsPastTheirBufferAreRefused) {
+  expect_error(replaced(good_json(), R"("bufferViews":[{"buffer":0,"byteOffset":0,)", R"("bufferViews":[{"buffer":0,"byteOffset":1073741824,)"),
+               "bufferView 0");
+  std::string json = good_json();
+  const size_t at = json.find(R"("byteLength":)", json.find(R"("bufferViews")"));
+  json.replace(at, json.find_first_of(",}", at) - at, R"("byteLength":18446744073709551615)");
+  expect_error(json, "bufferView 0");
+}
+
+TEST_F(HostileScene, HugeCountsAreRefusedBeforeAllocating) {
+  std::string json = good_json();
+  const size_t at = json.find(R"("count":)", json.find(R"("accessors")"));
+  json.replace(at, json.find_first_of(",}", at) - at, R"("count":2147483648)");
+  expect_error(json, "run past");
+}
+
+TEST_F(HostileScene, ANodeWithTwoParentsIsRefused) {
+  // Node 0 lists node 1 twice: a chain of such nodes doubles its instances at every level.
+  expect_error(with_first_node(R"("children":[1,1])"), "has two parents");
+  expect_error(with_first_node(R"("children":[1])"), "is also a child of node 0");
+}
+
+TEST_F(HostileScene, DeepJsonIsRefusedBeforeParsing) {
+  const std::string deep = std::string(30000, '[') + std::string(30000, ']');
+  expect_error(with_first_node(R"("extras":{"a":)" + deep + "}"), "nests deeper than");
+}
+
+TEST_F(HostileScene, CamerasThatGiveNoFiniteRaysAreRefused) {
+  auto with_camera = [&](const std::string& extra) {
+    return replaced(good_json(), R"({"name":"camera","camera":0,)", R"({"name":"camera","camera":0,)" + extra + ",");
+  };
+  expect_error(with_camera(R"("scale":[0,0,0])"), "zero or non-finite scale");
+  expect_error(with_camera(R"("matrix":[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1])"), "zero or non-finite scale");
+  expect_error(replaced(good_json(), R"("translation":[0,0,3])", R"("translation":[0,0,2e18])"),
+               "beyond the 1e+18 units");
+  expect_error(replaced(good_json(), R"("aperture_radius":0)", R"("aperture_radius":1e30)"), "aperture_radius");
+  // A tiny scale is no scale, and a zero quaternion no rotation: the camera keeps a frame.
+  EXPECT_NO_THROW(load_text(with_camera(R"("scale":[1e-30,1e-30,1e-30])")));
+  EXPECT_NO_THROW(load_text(with_camera(R"("rotation":[0,0,0,0])")));
+}
+
+TEST_F(HostileScene, GeometryBeyondWhatRaysReachIsRefused) {
+  expect_error(with_first_node(R"("scale":[1e30,1e30,1e30])"), "beyond the 1e+18 units");
+  expect_error(with_first_node(R"("matrix":[1e38,0,0,0,0,1e38,0,0,0,0,1e38,0,0,0,0,1])"), "node 0 'mesh0'");
+}
+
+TEST_F(HostileScene, HugeTrianglesKeepTheirNormal) {
+  // Edges of 1e10: the cross product's square overflows float.
+  Scene scene = load_text(with_first_node(R"("scale":[1e10,1,1e10])"));
+  const Mesh& floor = scene.meshes[0];
+  const glm::uvec3 t = floor.triangles[0];
+  const glm::vec3 n = face_normal(floor.positions[t.x], floor.positions[t.y], floor.positions[t.z]);
+  EXPECT_NEAR(std::abs(n.y), 1.0f, 1e-6f);
+}
+
+TEST_F(HostileScene, GltfOneAndRequiredExtensionsAreNamed) {
+  expect_error(replaced(good_json(), R"("version":"2.0")", R"("version":"1.0")"), "glTF 1.0 is not supported");
+  expect_error(replaced(good_json(), R"("asset":)", R"("extensionsRequired":["KHR_draco_mesh_compression"],"asset":)"),
+               "KHR_draco_mesh_compression");
+}
+
+TEST_F(HostileScene, ADirectoryIsNotAScene) {
+  std::filesystem::create_directories(dir.path() / "folder.gltf");
+  try {
+    load_gltf_scene((dir.path() / "folder.gltf").string(), {}, warnings);
+    FAIL() << "a directory loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(HostileScene, GlbChunksAreCheckedAgainstTheFile) {
+  auto glb = [](uint32_t declared_length, uint32_t bin_claim, size_t bin_bytes) {
+    const std::string json = R"({"asset":{"version":"2.0"}} )";  // 28 bytes: 4-aligned
+    std::string out = "glTF";
+    auto word = [&](uint32_t v) { for (int k = 0; k < 4; ++k) out += char(v >> (8 * k) & 0xff); };
+    word(2), word(declared_length), word(uint32_t(json.size())), word(0x4E4F534A);
+    out += json;
+    word(bin_claim), word(0x004E4942);
+    out += std::string(bin_bytes, '\0');
+    return out;
+  };
+  const uint32_t total = 12 + 8 + 28 + 8 + 8;
+  expect_error_in("claims.glb", glb(total, 16, 8), "claims 16 bytes");
+  expect_error_in("length.glb", glb(total + 8, 8, 8), "length of");
+  expect_error_in("empty.glb", "", "fewer than a header");
 }
 
 }  // namespace

@@ -94,6 +94,16 @@ TEST_F(TexturedScene, TexelsAreDecodedFromSrgbAndWrapModesKept) {
   EXPECT_EQ(m.emission_texture.texture, 1);
 }
 
+// Grey with alpha is grey: a black, opaque texel stays black (alpha once read into G and B
+// made it cyan).
+TEST_F(TexturedScene, GreyAndAlphaTexelsAreGrey) {
+  dir.file("tex.img", "TESTIMG 2 1 2  0 1  0.5 1");
+  Scene s = load(scene("tex.img"));
+  ASSERT_EQ(s.textures.size(), 2u) << (warnings.empty() ? "" : warnings[0]);
+  EXPECT_EQ(s.textures[0].texels[0], glm::vec3(0.0f));
+  EXPECT_EQ(s.textures[0].texels[1], glm::vec3(srgb_to_linear(0.5f)));
+}
+
 TEST_F(TexturedScene, MaterialColourFollowsTheUvs) {
   dir.file("tex.img", "TESTIMG 2 1 1  0 1");
   Scene s = load(scene("tex.img"));

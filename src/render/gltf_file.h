@@ -1,0 +1,30 @@
+// Reading a glTF 2.0 file (.gltf with its external files or data URIs, or .glb) into
+// tinygltf's model, with every check that needs no knowledge of what the scene means: the
+// file's size, the GLB container's chunks, the JSON's nesting, the version, the required
+// extensions, where external files may come from, and every buffer view against its buffer.
+// What the model holds is then checked where it is used (gltf_scene.cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+namespace pmj {
+
+// The deepest JSON nesting a scene may have: tinygltf's parser recurses once per level, and
+// about 30,000 levels overflow the stack. Real glTF files nest about ten.
+constexpr int max_json_depth = 512;
+
+// The largest file (a .gltf, a .glb or a file one refers to) that is read: a GLB's own
+// length field is 32 bits, and tinygltf holds sizes in ints in places.
+constexpr uint64_t max_file_bytes = uint64_t(1) << 31;
+
+// Throws SceneError naming `path` and what is wrong. `warnings` gains tinygltf's warnings.
+tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string>& warnings);
+
+// Long texts from a file (a data URI, an unknown name) cut to at most about `limit`
+// characters for a message.
+std::string clipped(const std::string& text, size_t limit = 120);
+
+}  // namespace pmj
