@@ -1,5 +1,6 @@
 #include "render/gltf_file.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,10 @@ void check_buffer_views(const tinygltf::Model& model, const std::string& path) {
     if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
       throw SceneError(name + ": buffer " + std::to_string(view.buffer) + " does not exist");
     const uint64_t size = model.buffers[size_t(view.buffer)].data.size();
+    for (const auto& [ext, value] : view.extensions)
+      if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
+        throw SceneError(name + ": its data is compressed with " + ext + ", which pmjtrace does not support, and its "
+                                "fallback buffer holds too few bytes");
     if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
       throw SceneError(name + ": byteOffset " + std::to_string(view.byteOffset) + " and byteLength " +
                        std::to_string(view.byteLength) + " run past the " + std::to_string(size) + " bytes of buffer " +
@@ -173,6 +178,17 @@ void check_buffer_views(const tinygltf::Model& model, const std::string& path) {
 std::string clipped(const std::string& text, size_t limit) {
   if (text.size() <= limit) return text;
   return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string clipped_words(const std::string& message, size_t word_limit) {
+  std::string out;
+  for (size_t at = 0; at < message.size();) {
+    const size_t end = std::min(message.find(' ', at), message.size());
+    out += clipped(message.substr(at, end - at), word_limit);
+    if (end < message.size()) out += ' ';
+    at = end + 1;
+  }
+  return out;
 }
 
 tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string>& warnings) {
@@ -195,7 +211,7 @@ tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string
     ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn_text, bytes.data(), unsigned(bytes.size()), base)
                 : gltf.LoadASCIIFromString(&model, &err, &warn_text, json.data(), unsigned(json.size()), base);
   } catch (const std::exception& e) {
-    throw SceneError(path + ": not a valid glTF file: " + clipped(e.what()));
+    throw SceneError(path + ": not a valid glTF file: " + clipped(clipped_words(e.what()), 400));
   }
   if (!access.refusal.empty()) throw SceneError(path + ": " + access.refusal);
   if (model.asset.version.rfind("2.", 0) != 0 && !model.asset.version.empty())
@@ -205,13 +221,17 @@ tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string
       throw SceneError(path + ": requires the extension " + clipped(extension) + ", which pmjtrace does not support");
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw SceneError(path + ": not a valid glTF file: " + (err.empty() ? std::string("unknown error") : clipped(err, 300)));
+    throw SceneError(path + ": not a valid glTF file: " + (err.empty() ? std::string("unknown error") : clipped(clipped_words(err), 400)));
   }
   std::istringstream lines(warn_text);
   for (std::string line; std::getline(lines, line);)
     if (!line.empty() && line.find("File not found") == std::string::npos &&
         line.find("Failed to load external") == std::string::npos)
-      warnings.push_back(path + ": " + clipped(line, 300));
+      warnings.push_back(path + ": " + clipped(clipped_words(line), 400));
+  for (const auto& extension : model.extensionsUsed)
+    if (!supported_extensions.contains(extension))
+      warnings.push_back(path + ": uses the extension " + clipped(extension) +
+                         ", which pmjtrace does not support: ignored, with what falls back on it");
   check_buffer_views(model, path);
   return model;
 }

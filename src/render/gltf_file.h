@@ -26,5 +26,8 @@ tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string
 // Long texts from a file (a data URI, an unknown name) cut to at most about `limit`
 // characters for a message.
 std::string clipped(const std::string& text, size_t limit = 120);
+// A message from a library with each long word (a data URI, say) clipped, so that the rest
+// still reads.
+std::string clipped_words(const std::string& message, size_t word_limit = 80);
 
 }  // namespace pmj

@@ -123,6 +123,11 @@ class Loader {
 
   int decode_texture(int texture_index, const std::string& what, Scene& scene) {
     const auto& texture = model_.textures[texture_index];
+    // KHR_texture_basisu, EXT_texture_webp and the like name another image; the texture's
+    // own source, if any, is the fallback every viewer can read.
+    for (const auto& [ext, value] : texture.extensions)
+      warn(what + ": texture " + std::to_string(texture_index) + " extension " + ext + " is not supported; " +
+           (texture.source >= 0 ? "its fallback image is used" : "it has no fallback image"));
     if (texture.source < 0 || texture.source >= int(model_.images.size())) {
       warn(what + ": texture " + std::to_string(texture_index) + " has no image; using the factor alone");
       return -1;
@@ -618,6 +623,13 @@ class Loader {
       }
       auto position = prim.attributes.find("POSITION");
       if (position == prim.attributes.end()) fail(name + ": has no POSITION");
+      for (const auto& [ext, value] : prim.extensions) {
+        // A compressed primitive may keep uncompressed accessors as its fallback.
+        const bool fallback = position->second >= 0 && size_t(position->second) < model_.accessors.size() &&
+                              model_.accessors[size_t(position->second)].bufferView >= 0;
+        if (!fallback) fail(name + ": is compressed with " + ext + ", which pmjtrace does not support");
+        warn(name + ": extension " + ext + " is not supported; its uncompressed fallback is used");
+      }
       Mesh out;
       out.name = mesh.name.empty() ? name : mesh.name;
       const std::vector<glm::vec3> local = vec3s(position->second, name + " POSITION");
