@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <regex>
+
+#include <sys/resource.h>
 #include <stdexcept>
 
 #include "film/film.h"
@@ -36,16 +38,21 @@ std::pair<int, int> parse_resolution(const std::string& text) {
 
 namespace {
 
-// MemAvailable of /proc/meminfo, in bytes; 0 where it cannot be read.
+// The memory this process can have, in bytes: the least of the machine's available memory
+// (MemAvailable), its cgroup's limit and its address-space limit; 0 where none can be read.
 uint64_t available_memory() {
+  uint64_t least = std::numeric_limits<uint64_t>::max();
   std::ifstream meminfo("/proc/meminfo");
   std::string key;
-  uint64_t kib;
-  while (meminfo >> key >> kib) {
-    if (key == "MemAvailable:") return kib * 1024;
+  uint64_t value;
+  while (meminfo >> key >> value) {
+    if (key == "MemAvailable:") least = std::min(least, value * 1024);
     meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
   }
-  return 0;
+  if (std::ifstream cgroup("/sys/fs/cgroup/memory.max"); cgroup >> value) least = std::min(least, value);  // "max": none
+  if (rlimit limit{}; getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    least = std::min<uint64_t>(least, limit.rlim_cur);
+  return least == std::numeric_limits<uint64_t>::max() ? 0 : least;
 }
 
 }  // namespace

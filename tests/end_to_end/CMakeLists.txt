@@ -19,5 +19,15 @@ add_test(NAME render_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:pmjtrace>
           ${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf ${data}/textured-screen.gltf)
 
+# Hostile scene files and command lines (scripts/make_hostile_scenes.py): each refused with a
+# message naming the file and the element, or rendered with finite pixels, never a crash, a hang
+# or an unbounded allocation. And small valid glTF files covering what the Khronos sample
+# models use (scripts/make_gltf_corpus.py): each renders without a warning, and the unsupported
+# extensions are refused when required and warned about when optional.
+add_test(NAME hostile_scenes
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_scenes_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR})
+add_test(NAME gltf_corpus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_corpus_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR})
+
 set_tests_properties(scripts.plot_convergence scripts.plot_points scripts.plot_spectra scripts.plot_compare cli
-                     render_cli PROPERTIES LABELS end_to_end)
+                     render_cli hostile_scenes gltf_corpus PROPERTIES LABELS end_to_end)
