@@ -88,7 +88,7 @@ def readme(records):
              "(half floats flush the small variances of dim, smooth pixels to zero). The predicted RMSE is",
              "the square root of the mean of `variance`: the reference's own error, which adds in",
              "quadrature to the error of any image measured against it. For pmj02 the classes overstate",
-             "the error by a factor of 1.6 to 2 (see Adaptive sampling in the top README), so the",
+             "the error by a factor of 1.6 to 2 (see docs/adaptive.md), so the",
              "reference's actual error is about half the figure given.", "",
              "| name | scene | resolution | flags | sequence | seed | spp | seconds | predicted RMSE |",
              "|---|---|---|---|---|---|---|---|---|"]

@@ -6,6 +6,7 @@ add_executable(pmjtrace_unit_tests
   test_image_comparison.cpp
   test_metadata.cpp
   test_pairing.cpp
+  test_reference_files.cpp
   test_scene_loading.cpp
   test_screen_space.cpp
   test_self_intersection.cpp
@@ -15,6 +16,7 @@ add_executable(pmjtrace_unit_tests
   test_textures.cpp)
 target_include_directories(pmjtrace_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(pmjtrace_unit_tests PRIVATE pmjtrace_analysis GTest::gtest_main)
+target_compile_definitions(pmjtrace_unit_tests PRIVATE PMJTRACE_REFERENCES_DIR="${PROJECT_SOURCE_DIR}/tests/references")
 gtest_discover_tests(pmjtrace_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # What calls OpenImageIO, apart: loading it costs every test process ~0.18 s at start.
