@@ -16,6 +16,31 @@ add_compile_options(-Werror=switch)
 add_link_options(-Wl,--as-needed)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Instrumented builds, each configured in a tree of its own by the tests that use it:
+#   PMJTRACE_SANITIZE  AddressSanitizer and UndefinedBehaviorSanitizer over everything
+#                      (build/sanitize, from tests/sanitize/: CTest label sanitize)
+#   PMJTRACE_FUZZ      the same with libFuzzer's coverage, clang only, for the scene loader's
+#                      fuzz target (build/fuzz, from scripts/fuzz.sh: CTest label fuzz)
+# Any undefined behaviour stops the program (no recovery), like a memory error. -O1 keeps the
+# stacks readable and the tests fast enough; it comes after the build type's -O.
+option(PMJTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PMJTRACE_FUZZ "Build the scene loader's libFuzzer target (clang; with ASan and UBSan)" OFF)
+if(PMJTRACE_SANITIZE AND PMJTRACE_FUZZ)
+  message(FATAL_ERROR "PMJTRACE_SANITIZE and PMJTRACE_FUZZ are separate trees: set one")
+endif()
+if(PMJTRACE_SANITIZE OR PMJTRACE_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PMJTRACE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PMJTRACE_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  # Coverage feedback in every library; the fuzz target alone links libFuzzer (tests/fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)

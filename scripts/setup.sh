@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian package pmjtrace needs (build, tests, scripts), then configures and
 # builds in ./build. Idempotent: when everything is present it skips apt entirely.
+# clang, its runtimes (libclang-rt-dev: libFuzzer, ASan, UBSan) and llvm (llvm-symbolizer,
+# for the stacks in their reports) are for the fuzz target (build/fuzz, scripts/fuzz.sh); the
+# sanitized tree (build/sanitize, tests/sanitize/) uses GCC's. Neither tree is built here:
+# the tests labelled sanitize and fuzz build them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,6 +14,7 @@ packages=(
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libtinygltf-dev libglm-dev
   python3 python3-numpy python3-matplotlib
+  clang libclang-rt-dev llvm
 )
 
 missing=()

@@ -8,3 +8,9 @@ include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(statistical)
 add_subdirectory(end_to_end)
+# Sanitizers and fuzzing (labels sanitize and fuzz): the normal tree's tests build and run an
+# instrumented tree each (build/sanitize, build/fuzz); those trees add neither test again.
+if(NOT PMJTRACE_SANITIZE AND NOT PMJTRACE_FUZZ)
+  add_subdirectory(sanitize)
+endif()
+add_subdirectory(fuzz)
