@@ -35,12 +35,10 @@ type, and writes .gltf with a .bin, .gltf with data URIs, or .glb) is shared wit
 make_hostile_scenes.py.
 """
 
-import argparse
 import base64
 import json
 import math
 import struct
-import sys
 import urllib.parse
 from pathlib import Path
 
@@ -48,7 +46,7 @@ import numpy as np
 
 from gltf_writer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, LINEAR_FILTER, REPEAT, TRIANGLES,
                          UNSIGNED_INT, UNSIGNED_SHORT, Document, png_bytes, quads, to_json)
-from script_support import Failure, write_atomically
+from script_support import Failure, corpus_main, write_atomically
 
 BYTE = 5120
 UNSIGNED_BYTE = 5121
@@ -728,39 +726,28 @@ def draco(required):
     return make
 
 
-def basisu(required):
-    """KHR_texture_basisu: the texture's KTX2 source in the extension; optional: a PNG as the
-    texture's core source."""
-    def make(out):
-        tag = "required" if required else "optional"
-        s = Scene(GENERATOR, f"basisu-{tag}")
-        add_camera(s)
-        add_light(s)
-        s.use_extension("KHR_texture_basisu", required)
-        ktx2 = s.image_file(f"basisu-{tag}.ktx2", KTX2_STUB, "image/ktx2")
-        fallback = None if required else s.image_file(f"basisu-{tag}.png", png_bytes(checker()))
-        texture = s.plain_texture(fallback, extensions={"KHR_texture_basisu": {"source": ktx2}})
-        s.add_node({"name": "screen", "mesh": screen_mesh(s, grey(s, texture=texture))})
-        s.write(out / f"basisu-{tag}.gltf")
-        return extension_case("KHR_texture_basisu", f"basisu-{tag}", required)
-    return make
+def texture_extension(extension, tag_name, source_file, source_bytes, mime):
+    """A texture whose source is in `extension` (KHR_texture_basisu: KTX2; EXT_texture_webp:
+    WebP); optional: a PNG as the texture's core source."""
+    def for_requirement(required):
+        def make(out):
+            tag = f"{tag_name}-{'required' if required else 'optional'}"
+            s = Scene(GENERATOR, tag)
+            add_camera(s)
+            add_light(s)
+            s.use_extension(extension, required)
+            image = s.image_file(f"{tag}.{source_file}", source_bytes, mime)
+            fallback = None if required else s.image_file(f"{tag}.png", png_bytes(checker()))
+            texture = s.plain_texture(fallback, extensions={extension: {"source": image}})
+            s.add_node({"name": "screen", "mesh": screen_mesh(s, grey(s, texture=texture))})
+            s.write(out / f"{tag}.gltf")
+            return extension_case(extension, tag, required)
+        return make
+    return for_requirement
 
 
-def webp(required):
-    """EXT_texture_webp: a WebP source in the extension; optional: a PNG as the core source."""
-    def make(out):
-        tag = "required" if required else "optional"
-        s = Scene(GENERATOR, f"webp-{tag}")
-        add_camera(s)
-        add_light(s)
-        s.use_extension("EXT_texture_webp", required)
-        image = s.image_file(f"webp-{tag}.webp", WEBP_2X2, "image/webp")
-        fallback = None if required else s.image_file(f"webp-{tag}.png", png_bytes(checker()))
-        texture = s.plain_texture(fallback, extensions={"EXT_texture_webp": {"source": image}})
-        s.add_node({"name": "screen", "mesh": screen_mesh(s, grey(s, texture=texture))})
-        s.write(out / f"webp-{tag}.gltf")
-        return extension_case("EXT_texture_webp", f"webp-{tag}", required)
-    return make
+basisu = texture_extension("KHR_texture_basisu", "basisu", "ktx2", KTX2_STUB, "image/ktx2")
+webp = texture_extension("EXT_texture_webp", "webp", "webp", WEBP_2X2, "image/webp")
 
 
 def meshopt(required):
@@ -893,15 +880,7 @@ def write_corpus(out):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("outdir", type=Path, help="folder to write the files and cases.json into")
-    args = parser.parse_args()
-    try:
-        cases = write_corpus(args.outdir)
-    except Failure as e:
-        sys.exit(f"make_gltf_corpus.py: {e}")
-    print(f"{len(cases)} cases in {args.outdir / 'cases.json'}")
+    corpus_main(__doc__, write_corpus, "make_gltf_corpus.py")
 
 
 if __name__ == "__main__":

@@ -32,12 +32,10 @@ fields of a case:
   note      what the case reproduces
 """
 
-import argparse
 import hashlib
 import json
 import os
 import struct
-import sys
 import zlib
 from pathlib import Path
 
@@ -46,7 +44,7 @@ import numpy as np
 from gltf_writer import quads, to_json
 from make_gltf_corpus import (CAMERA_Z, LIGHT_CORNERS, TRIANGLE, YFOV, Scene, data_uri, emitter, glb_bytes,
                               grey)
-from script_support import Failure, write_atomically
+from script_support import Failure, corpus_main, write_atomically
 
 GENERATOR = "scripts/make_hostile_scenes.py"
 FLT_MAX = float(np.finfo(np.float32).max)
@@ -585,15 +583,7 @@ def write_corpus(out):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("outdir", type=Path, help="folder to write the files and cases.json into")
-    args = parser.parse_args()
-    try:
-        cases = write_corpus(args.outdir)
-    except Failure as e:
-        sys.exit(f"make_hostile_scenes.py: {e}")
-    print(f"{len(cases)} cases in {args.outdir / 'cases.json'}")
+    corpus_main(__doc__, write_corpus, "make_hostile_scenes.py")
 
 
 if __name__ == "__main__":

@@ -222,3 +222,16 @@ def add_teapot_resolution_argument(parser, default):
                         default=default, metavar="N",
                         help="each Bezier patch is evaluated on an N x N grid of points "
                              f"(default: {default})")
+
+
+def corpus_main(doc, write_corpus, program):
+    """The command line of a corpus generator: OUTDIR in; its files and cases.json out."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("outdir", type=Path, help="folder to write the files and cases.json into")
+    args = parser.parse_args()
+    try:
+        cases = write_corpus(args.outdir)
+    except Failure as e:
+        sys.exit(f"{program}: {e}")
+    print(f"{len(cases)} cases in {args.outdir / 'cases.json'}")
