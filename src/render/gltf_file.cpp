@@ -160,14 +160,15 @@ void check_buffer_views(const tinygltf::Model& model, const std::string& path) {
     if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
       throw SceneError(name + ": buffer " + std::to_string(view.buffer) + " does not exist");
     const uint64_t size = model.buffers[size_t(view.buffer)].data.size();
-    for (const auto& [ext, value] : view.extensions)
-      if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
-        throw SceneError(name + ": its data is compressed with " + ext + ", which pmjtrace does not support, and its "
-                                "fallback buffer holds too few bytes");
-    if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
+    if (view.byteOffset > size || view.byteLength > size - view.byteOffset) {
+      // A compressed view's fallback buffer may hold no data at all.
+      if (!view.extensions.empty())
+        throw SceneError(name + ": its data is compressed with " + view.extensions.begin()->first +
+                         ", which pmjtrace does not support, and its fallback buffer holds too few bytes");
       throw SceneError(name + ": byteOffset " + std::to_string(view.byteOffset) + " and byteLength " +
                        std::to_string(view.byteLength) + " run past the " + std::to_string(size) + " bytes of buffer " +
                        std::to_string(view.buffer));
+    }
     if (view.byteStride != 0 && (view.byteStride < 4 || view.byteStride > 252))
       throw SceneError(name + ": byteStride " + std::to_string(view.byteStride) + " is outside 4..252");
   }

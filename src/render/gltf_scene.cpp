@@ -1,14 +1,11 @@
 #include "render/gltf_scene.h"
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
-#include <sstream>
-#include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -21,8 +18,6 @@
 namespace pmj {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 class Loader {
  public:
@@ -220,7 +215,7 @@ class Loader {
   std::vector<float> floats(int accessor_index, const std::string& what, int components) {
     View v = accessor(accessor_index, what, {TINYGLTF_COMPONENT_TYPE_FLOAT}, components);
     std::vector<float> out(v.count * size_t(components));
-    for (size_t i = 0; i < v.count; ++i) std::memcpy(&out[i * components], v.data + i * v.stride, 4 * size_t(components));
+    for (size_t i = 0; i < v.count; ++i) std::memcpy(&out[i * components], v.element(i), 4 * size_t(components));
     for (size_t i = 0; i < out.size(); ++i)
       if (!std::isfinite(out[i])) fail(what + " (accessor " + std::to_string(accessor_index) + "): value " + std::to_string(i) + " is not finite");
     return out;
@@ -438,12 +433,13 @@ class Loader {
   // --- accessors ---
 
   // An accessor's elements, checked: `count` elements of `components` values, element i at
-  // data + i * stride. Sparse accessors are made dense in `owned`.
+  // element(i): in the file's buffer, or for a sparse accessor in `dense`, its own copy.
   struct View {
-    const unsigned char* data;
+    const unsigned char* in_buffer;
     size_t stride, count;
     int component_type, components;
-    std::vector<unsigned char> owned;
+    std::vector<unsigned char> dense;
+    const unsigned char* element(size_t i) const { return (dense.empty() ? in_buffer : dense.data()) + i * stride; }
   };
 
   // An accessor without a buffer view holds zeros (and its sparse values) that no bytes of
@@ -485,7 +481,7 @@ class Loader {
       const uint64_t view_stride = model_.bufferViews[size_t(a.bufferView)].byteStride;
       const uint64_t stride = view_stride ? view_stride : element;
       if (stride < element) fail(name + ": byteStride " + std::to_string(stride) + " is smaller than an element");
-      v.data = elements_in_view(a.bufferView, a.byteOffset, count, element, stride, name);
+      v.in_buffer = elements_in_view(a.bufferView, a.byteOffset, count, element, stride, name);
       v.stride = size_t(stride);
     } else if (!a.sparse.isSparse) {
       fail(name + ": has neither a bufferView nor sparse values");
@@ -498,12 +494,12 @@ class Loader {
     return v;
   }
 
-  // The accessor's elements copied tightly into `v.owned`, with its sparse substitutions.
+  // The accessor's elements copied tightly into `v.dense`, with its sparse substitutions.
   void densify_sparse(const tinygltf::Accessor& a, const std::string& name, View& v) const {
     const size_t element = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * size_t(v.components);
     std::vector<unsigned char> dense(v.count * element, 0);
-    if (v.data)
-      for (size_t i = 0; i < v.count; ++i) std::memcpy(&dense[i * element], v.data + i * v.stride, element);
+    if (v.in_buffer)
+      for (size_t i = 0; i < v.count; ++i) std::memcpy(&dense[i * element], v.element(i), element);
     const auto& sparse = a.sparse;
     if (sparse.count < 1 || uint64_t(sparse.count) > v.count)
       fail(name + ": sparse count " + std::to_string(sparse.count) + " is outside 1.." + std::to_string(v.count));
@@ -523,8 +519,7 @@ class Loader {
         fail(name + ": sparse index " + std::to_string(i) + " is not below the count " + std::to_string(v.count));
       std::memcpy(&dense[size_t(i) * element], values + k * element, element);
     }
-    v.owned = std::move(dense);
-    v.data = v.owned.data();
+    v.dense = std::move(dense);
     v.stride = element;
   }
 
@@ -564,7 +559,7 @@ class Loader {
       auto& uvs = out.uvs[set];
       uvs.resize(v.count);
       for (size_t i = 0; i < v.count; ++i) {
-        const unsigned char* p = v.data + i * v.stride;
+        const unsigned char* p = v.element(i);
         for (int c = 0; c < 2; ++c) {
           float value;
           if (v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) std::memcpy(&value, p + 4 * c, 4);
@@ -581,7 +576,7 @@ class Loader {
     View v = accessor(index, what, {TINYGLTF_COMPONENT_TYPE_FLOAT}, 3);
     std::vector<glm::vec3> out(v.count);
     for (size_t i = 0; i < v.count; ++i) {
-      std::memcpy(&out[i], v.data + i * v.stride, sizeof(glm::vec3));
+      std::memcpy(&out[i], v.element(i), sizeof(glm::vec3));
       if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y) || !std::isfinite(out[i].z))
         fail(what + " (accessor " + std::to_string(index) + "): element " + std::to_string(i) + " is not finite");
     }
@@ -595,7 +590,7 @@ class Loader {
                       1);
     std::vector<uint32_t> out(v.count);
     for (size_t i = 0; i < v.count; ++i) {
-      const uint32_t value = read_index(v.data + i * v.stride, v.component_type);
+      const uint32_t value = read_index(v.element(i), v.component_type);
       if (value >= vertex_count)
         fail(what + " (accessor " + std::to_string(index) + "): index " + std::to_string(value) + " at " +
              std::to_string(i) + " is not below the vertex count " + std::to_string(vertex_count));
@@ -623,10 +618,10 @@ class Loader {
       }
       auto position = prim.attributes.find("POSITION");
       if (position == prim.attributes.end()) fail(name + ": has no POSITION");
+      // A compressed primitive may keep uncompressed accessors as its fallback.
+      const bool fallback = position->second >= 0 && size_t(position->second) < model_.accessors.size() &&
+                            model_.accessors[size_t(position->second)].bufferView >= 0;
       for (const auto& [ext, value] : prim.extensions) {
-        // A compressed primitive may keep uncompressed accessors as its fallback.
-        const bool fallback = position->second >= 0 && size_t(position->second) < model_.accessors.size() &&
-                              model_.accessors[size_t(position->second)].bufferView >= 0;
         if (!fallback) fail(name + ": is compressed with " + ext + ", which pmjtrace does not support");
         warn(name + ": extension " + ext + " is not supported; its uncompressed fallback is used");
       }
