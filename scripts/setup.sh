@@ -12,7 +12,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libgtest-dev libbenchmark-dev libcli11-dev
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopenexr-dev
-  libtinygltf-dev libglm-dev
+  libtinygltf-dev libglm-dev libhwy-dev
   python3 python3-numpy python3-matplotlib
   clang libclang-rt-dev llvm
 )

@@ -45,7 +45,6 @@ target_link_libraries(pmjtrace_analysis PUBLIC pmjtrace_render)
 
 # The benchmarks behind `bench` and `bench-render`.
 add_library(pmjtrace_bench STATIC
-  bench/lane_wavefront.cpp
   bench/render_bench.cpp
   bench/sequence_bench.cpp)
 target_link_libraries(pmjtrace_bench PUBLIC pmjtrace_render)

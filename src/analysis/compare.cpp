@@ -135,7 +135,7 @@ class Experiment {
   explicit Experiment(const CompareSettings& o)
       : o_(o), spp_(o.spp), reference_(read_reference(o.reference, reference_rmse_)),
         width_(reference_.spec().width), height_(reference_.spec().height), scene_(load(o.scene)),
-        tracer_(scene_), lights_(scene_), view_{scene_, tracer_, lights_},
+        tracer_(scene_, o.intersection), lights_(scene_), view_{scene_, tracer_, lights_},
         path_{o.max_depth, o.roulette_depth, LightStrategy::mis} {
     std::sort(spp_.begin(), spp_.end());
     spp_.erase(std::unique(spp_.begin(), spp_.end()), spp_.end());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/adaptive.h"
+#include "render/ray_tracer.h"
 #include "sampling/sample_layout.h"
 
 namespace pmj {
@@ -21,6 +22,7 @@ struct CompareSettings {
   uint32_t seeds = 4;         // seeds 1..seeds
   PixelSampling pixel = PixelSampling::box;
   int max_depth = 5, roulette_depth = 3;
+  Intersection intersection = default_intersection;
   std::vector<Pairing> pairings;  // empty: each sequence's default_pairing, unlabelled
   std::vector<ScreenSpace> screen_spaces = {ScreenSpace::independent};
   std::vector<double> adaptive;  // thresholds; a row each, up to the largest count

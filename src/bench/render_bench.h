@@ -1,5 +1,5 @@
-// `pmjtrace bench-render`: the renderer's speed against raw Embree rays and bare path
-// tracers on one scene, printed as a report.
+// `pmjtrace bench-render`: the renderer's speed against raw Embree rays on one scene, and
+// where a path's time goes, printed as a report.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,7 @@ struct RenderBenchOptions {
   uint32_t spp = 1;  // per renderer pass
   int threads = 0;   // 0: all cores
   double seconds = 0.5;  // minimum per timing
-  std::vector<std::string> sequences;  // whose share of render time drawing samples is measured
+  std::vector<std::string> sequences;  // the renderer is timed with each
 };
 
 void run_render_bench(const RenderBenchOptions& options);

@@ -14,9 +14,9 @@ void add_bench_render_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   o->bench.scene = PMJTRACE_DEFAULT_SCENE;
-  o->bench.sequences = {"random", "halton-owen", "sobol-owen", "pmj", "pmj02"};
+  o->bench.sequences = {"pmj02", "sobol-owen", "random"};
   auto* cmd = app.add_subcommand(
-      "bench-render", "Renderer speed against raw Embree rays and a bare path tracer, on one scene");
+      "bench-render", "Renderer speed against raw Embree rays, and where a path's time goes, on one scene");
   cmd->add_option("scene", o->bench.scene, "glTF scene (.gltf or .glb); default: the shipped Cornell box")
       ->capture_default_str();
   cmd->add_option("--res", o->resolution, "Image size WIDTHxHEIGHT, for every measurement")
@@ -29,7 +29,7 @@ void add_bench_render_command(CLI::App& app) {
   cmd->add_option("--seconds", o->bench.seconds, "Minimum seconds per timing")
       ->check(finite_range(0.001, 60.0))
       ->capture_default_str();
-  cmd->add_option("--sequences", o->bench.sequences, "Sequences whose share of render time drawing samples is measured")
+  cmd->add_option("--sequences", o->bench.sequences, "Sequences the renderer is timed with")
       ->delimiter(',')
       ->check(sequence_validator())
       ->capture_default_str();

@@ -60,6 +60,7 @@ void add_compare_command(CLI::App& app) {
     bool fixed_pixel = false;
     std::vector<std::string> pairings, screen_spaces = {"independent"};
     std::string adaptive_rule = "relative", csv;
+    std::string intersection{intersection_name(default_intersection)};
   };
   auto o = std::make_shared<Options>();
   CompareSettings& s = o->settings;
@@ -101,6 +102,7 @@ void add_compare_command(CLI::App& app) {
       ->delimiter(',')
       ->check(finite_range(1e-9, 1e9));
   add_adaptive_options(*cmd, s.min_spp, s.adaptive_pool, o->adaptive_rule);
+  add_intersection_option(*cmd, o->intersection);
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] {
     CompareSettings settings = o->settings;
@@ -110,6 +112,7 @@ void add_compare_command(CLI::App& app) {
     settings.screen_spaces.clear();
     for (const auto& name : o->screen_spaces) settings.screen_spaces.push_back(*parse_screen_space(name));
     settings.adaptive_rule = *parse_adaptive_rule(o->adaptive_rule);
+    settings.intersection = *parse_intersection(o->intersection);
     const CompareResult result = run_compare(settings);
     print_rows(result, settings.seeds);
     if (!o->csv.empty()) write_csv(o->csv, settings, result);

@@ -12,6 +12,7 @@
 
 #include "film/film.h"
 #include "render/adaptive.h"
+#include "render/ray_tracer.h"
 #include "samplers/sequence.h"
 
 namespace pmj {
@@ -91,6 +92,14 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<in
                      "the larger of its own error and the window's mean (default 1); least-squares: the window sets "
                      "the sequence's gain over independent samples (default 4)")
       ->check(CLI::Range(0, 8));
+}
+
+void add_intersection_option(CLI::App& command, std::string& intersection) {
+  command.add_option("--intersection", intersection,
+                     "How rays meet triangles: fast (Embree's default) or watertight (its robust mode: no ray "
+                     "slips between triangles that share an edge, at some cost in speed)")
+      ->check(CLI::IsMember(names_of(all_intersections, intersection_name)))
+      ->capture_default_str();
 }
 
 CLI::Validator finite_range(double min, double max) {

@@ -44,6 +44,9 @@ CLI::Validator multiple_of_four_validator();
 // `pool_radius` stays empty unless given: each rule has its own (default_pool_radius).
 void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<int>& pool_radius, std::string& rule);
 
+// --intersection watertight|fast, shared by render and compare.
+void add_intersection_option(CLI::App& command, std::string& intersection);
+
 // CLI::Range for floating-point options that also refuses NaN, which passes CLI::Range
 // (every comparison with it is false).
 CLI::Validator finite_range(double min, double max);

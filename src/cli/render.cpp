@@ -48,6 +48,7 @@ struct RenderOptions {
   bool fixed_pixel = false;
   std::string pairing;  // empty: the sequence's default_pairing
   std::string screen_space = "independent";
+  std::string intersection{intersection_name(default_intersection)};
   double adaptive = 0;  // the threshold; 0: uniform sampling
   uint32_t min_spp = 16;
   uint32_t max_spp = 0;  // 0: --spp
@@ -57,7 +58,7 @@ struct RenderOptions {
   bool even_odd_classes = false;
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false, gave_pairing = false,
-       gave_screen_space = false, gave_adaptive_rule = false;
+       gave_screen_space = false, gave_adaptive_rule = false, gave_intersection = false;
 };
 
 std::atomic<bool> interrupted{false};
@@ -118,6 +119,10 @@ Resumed resume_film(RenderOptions& o) {
   if (stored.adaptive) adopt(o.adaptive_rule, o.gave_adaptive_rule, "adaptive-rule", stored.adaptive->rule);
   adopt(o.pairing, o.gave_pairing, "pairing", pairing_name(stored.layout.pairing));
   adopt(o.screen_space, o.gave_screen_space, "screen-space", screen_space_name(stored.layout.screen));
+  if (!parse_intersection(stored.intersection))
+    throw std::runtime_error(o.resume + ": the attribute 'pmjtrace.intersection' holds '" + stored.intersection +
+                             "', which pmjtrace does not know");
+  adopt(o.intersection, o.gave_intersection, "intersection", stored.intersection);
   if (stored.scene != o.scene)
     std::fprintf(stderr, "pmjtrace: warning: %s was rendered from %s, not %s\n", o.resume.c_str(), stored.scene.c_str(),
                  o.scene.c_str());
@@ -211,6 +216,7 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
                         .render_seconds = seconds_before + seconds,
                         .shutter_open = view.scene.shutter_open,
                         .shutter_close = view.scene.shutter_close,
+                        .intersection = o.intersection,
                         .adaptive = std::nullopt};
     if (adaptive) meta.adaptive = RenderMetadata::Adaptive{o.adaptive, o.adaptive_rule, double(film.samples()) / pixels};
     write_exr(o.output, film, meta, errors);
@@ -288,7 +294,7 @@ void run_render(RenderOptions o) {
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
-  RayTracer tracer(scene);
+  RayTracer tracer(scene, *parse_intersection(o.intersection));
   Lights lights(scene);
   SceneView view{scene, tracer, lights};
   if (!o.debug_sample.empty()) return debug_sample(o, view, sequence, settings, width, height);
@@ -340,6 +346,7 @@ void add_render_command(CLI::App& app) {
                   "each 4x4 block of pixels) or blue-noise (placed by a blue-noise mask, for blue-noise error)")
       ->check(CLI::IsMember(names_of(all_screen_spaces, screen_space_name)))
       ->capture_default_str();
+  add_intersection_option(*cmd, o->intersection);
   cmd->add_option("--adaptive", o->adaptive,
                   "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "
                   "over the square root of brightness, as Cycles' noise threshold below 1) falls below this")
@@ -363,6 +370,7 @@ void add_render_command(CLI::App& app) {
     options.gave_pairing = cmd->count("--pairing") > 0;
     options.gave_screen_space = cmd->count("--screen-space") > 0;
     options.gave_adaptive_rule = cmd->count("--adaptive-rule") > 0;
+    options.gave_intersection = cmd->count("--intersection") > 0;
     const bool adaptive_options = cmd->count("--min-spp") || cmd->count("--max-spp") || cmd->count("--adaptive-pool") ||
                                   cmd->count("--adaptive-rule");
     if (options.even_odd_classes && options.adaptive > 0)

@@ -23,6 +23,7 @@ constexpr const char* spp = "pmjtrace.spp";
 constexpr const char* render_seconds = "pmjtrace.renderTimeSeconds";
 constexpr const char* shutter_open = "pmjtrace.shutterOpen";
 constexpr const char* shutter_close = "pmjtrace.shutterClose";
+constexpr const char* intersection = "pmjtrace.intersection";
 constexpr const char* adaptive_threshold = "pmjtrace.adaptiveThreshold";
 constexpr const char* adaptive_rule = "pmjtrace.adaptiveRule";
 constexpr const char* mean_spp = "pmjtrace.meanSpp";
@@ -94,6 +95,7 @@ void write_metadata(const RenderMetadata& m, Imf::Header& header) {
   put(header, key::render_seconds, m.render_seconds);
   put(header, key::shutter_open, m.shutter_open);
   put(header, key::shutter_close, m.shutter_close);
+  put(header, key::intersection, m.intersection);
   if (m.adaptive) {
     put(header, key::adaptive_threshold, m.adaptive->threshold);
     put(header, key::adaptive_rule, m.adaptive->rule);
@@ -114,6 +116,7 @@ RenderMetadata read_metadata(const Imf::Header& header) {
   m.render_seconds = r.number(key::render_seconds).value_or(0.0);
   m.shutter_open = r.number(key::shutter_open).value_or(0.0);
   m.shutter_close = r.number(key::shutter_close).value_or(0.0);
+  if (const std::string* intersection = r.text(key::intersection)) m.intersection = *intersection;
   if (auto threshold = r.number(key::adaptive_threshold)) {
     // Files from before the least-squares rule was offered used the relative one.
     const std::string* rule = r.text(key::adaptive_rule);

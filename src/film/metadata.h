@@ -20,6 +20,7 @@ struct RenderMetadata {
   double spp = 0;              // pmjtrace.spp: the most samples any pixel holds
   double render_seconds = 0;   // pmjtrace.renderTimeSeconds, over every resumed run
   double shutter_open = 0, shutter_close = 0;  // pmjtrace.shutterOpen, .shutterClose
+  std::string intersection = "watertight";    // pmjtrace.intersection: render/ray_tracer.h's names
 
   struct Adaptive {
     double threshold = 0;  // pmjtrace.adaptiveThreshold
@@ -36,7 +37,7 @@ void write_metadata(const RenderMetadata& metadata, Imf::Header& header);
 
 // Throws std::runtime_error naming the attribute that is missing or malformed. Files from
 // before pairings and screen-space modes were offered hold shuffled samples, independent
-// across the screen.
+// across the screen; from before the intersection was a choice, watertight ones.
 RenderMetadata read_metadata(const Imf::Header& header);
 
 }  // namespace pmj

@@ -2,12 +2,23 @@
 // lights: next-event estimation and BSDF sampling, combined by multiple importance
 // sampling with the power heuristic (light sampling alone at the last vertex), and Russian
 // roulette past a configurable depth.
+//
+// Paths advance as a wavefront, one segment at a time: the rays of every live path are traced
+// together in Embree's packets, the hits are shaded, their shadow rays traced together, and
+// the paths that go on are compacted for the next segment. Each path's arithmetic is its own,
+// so its value does not depend on the paths traced beside it.
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <concepts>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <numeric>
+#include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -36,92 +47,229 @@ struct SceneView {
 
 inline float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 
-// Radiance arriving at `origin` from `direction` (unit) at normalised shutter time `time`.
-// `samples.get(dimension, bounce)` returns the current sample's point of that dimension.
-template <class Samples>
-glm::vec3 trace_path(const SceneView& view, glm::vec3 origin, glm::vec3 direction, Samples& samples,
-                     const PathSettings& settings, float time = 0.0f) {
+// Where a path starts: its camera ray, at normalised shutter time `time`.
+struct PathStart {
+  glm::vec3 origin, direction;  // direction unit
+  float time;
+};
+
+// What a batch of paths draws its random decisions from: for each path of the batch named in
+// `paths` (ascending), its sample's point of `dimension` at `bounce`.
+template <class S>
+concept PathSamples = requires(S& s, Dimension d, uint32_t bounce, std::span<const uint32_t> paths,
+                               std::span<Point2> out) {
+  { s.draw(d, bounce, paths, out) };
+};
+
+// Where the paths' time goes, when asked: tracing rays, drawing samples, the rest; and the
+// rays they trace.
+struct PathProfile {
+  double embree = 0, sampling = 0, rest = 0;  // seconds
+  uint64_t paths = 0, closest_rays = 0, shadow_rays = 0;
+  double seconds() const { return embree + sampling + rest; }
+  PathProfile& operator+=(const PathProfile& o) {
+    embree += o.embree, sampling += o.sampling, rest += o.rest;
+    paths += o.paths, closest_rays += o.closest_rays, shadow_rays += o.shadow_rays;
+    return *this;
+  }
+};
+
+// Adds the time since the last lap to one of a profile's buckets; does nothing without one.
+class ProfileClock {
+ public:
+  explicit ProfileClock(PathProfile* profile) : profile_(profile) {
+    if (profile_) start_ = std::chrono::steady_clock::now();
+  }
+  void lap(double PathProfile::*bucket) {
+    if (!profile_) return;
+    const auto now = std::chrono::steady_clock::now();
+    profile_->*bucket += std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+  }
+
+ private:
+  PathProfile* profile_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// The working storage of trace_paths, kept from batch to batch so that a batch allocates
+// nothing once the buffers have grown to the batch size.
+class PathBuffers {
+ public:
+  PathProfile* profile = nullptr;  // where trace_paths adds its times and rays, if anywhere
+
+ private:
+  template <PathSamples Samples>
+  friend void trace_paths(const SceneView&, const PathSettings&, std::span<const PathStart>, Samples&,
+                          std::span<glm::vec3>, PathBuffers&);
+
+  struct Path {
+    glm::vec3 origin, direction, throughput, radiance;
+    glm::vec3 previous;  // the vertex the direction was sampled at, where light sampling looked from
+    float bsdf_pdf;      // solid-angle density of the direction
+    float time;
+  };
+  // A vertex that scatters: where it is, its shading normal and its albedo.
+  struct Scattering {
+    PathVertex vertex;
+    glm::vec3 shading_normal, albedo;
+  };
+  struct Shadowed {
+    uint32_t path;
+    glm::vec3 contribution;  // added if the shadow ray reaches the light
+  };
+
+  std::vector<Path> paths_;
+  std::vector<uint32_t> active_, hit_paths_, scattering_paths_, next_;
+  std::vector<Ray> rays_;
+  std::vector<Hit> hits_;
+  std::vector<Scattering> scattering_;
+  std::vector<Point2> choices_, light_points_, bsdf_points_;
+  std::vector<Ray> shadow_rays_;
+  std::vector<uint8_t> blocked_;
+  std::vector<Shadowed> shadowed_;
+};
+
+// Traces the paths starting at `starts`, writing path k's radiance to radiance[k]. Path k
+// draws through `samples` as path k.
+template <PathSamples Samples>
+void trace_paths(const SceneView& view, const PathSettings& settings, std::span<const PathStart> starts,
+                 Samples& samples, std::span<glm::vec3> radiance, PathBuffers& b) {
   constexpr float inv_pi = std::numbers::inv_pi_v<float>;
-  glm::vec3 radiance(0.0f), throughput(1.0f);
-  float bsdf_pdf = 0.0f;  // solid-angle density of the direction just sampled
-  glm::vec3 previous(0.0f);  // the vertex it was sampled at, where light sampling looked from
-  for (int segments = 1;; ++segments) {
-    Hit hit;
-    if (!view.tracer.intersect(origin, direction, hit, std::numeric_limits<float>::infinity(), time)) break;
-    const Mesh& mesh = view.scene.meshes[hit.mesh];
-    const Material& material = view.scene.materials[mesh.material];
-    const PathVertex vertex = path_vertex(mesh, hit, direction, time);
-    const glm::uvec3 tri = vertex.triangle;
-    const glm::vec3 p = vertex.p;
+  const size_t n = starts.size();
+  b.paths_.resize(n);
+  for (size_t k = 0; k < n; ++k)
+    b.paths_[k] = {starts[k].origin, starts[k].direction, glm::vec3(1.0f), glm::vec3(0.0f), glm::vec3(0.0f), 0.0f,
+                   starts[k].time};
+  b.active_.resize(n);
+  std::iota(b.active_.begin(), b.active_.end(), 0u);
+  const bool samples_lights = settings.strategy != LightStrategy::bsdf_only && !view.lights.empty();
+  ProfileClock clock(b.profile);
+  if (b.profile) b.profile->paths += n;
 
-    if (material.emissive() && vertex.cos_out > 0) {
-      float weight = 1.0f;
-      if (segments > 1 && settings.strategy == LightStrategy::light_only) weight = 0.0f;
-      if (segments > 1 && settings.strategy == LightStrategy::mis) {
-        float light_pdf =
-            view.lights.pdf_area(hit.mesh, hit.triangle, previous, p, time) * hit.t * hit.t / vertex.cos_out;
-        weight = power_heuristic(bsdf_pdf, light_pdf);
-      }
-      radiance += weight * throughput *
-                  surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
-    }
-    if (segments >= settings.max_segments) break;
-    glm::vec3 albedo = surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
-    if (!reflects(albedo)) break;
-
-    // The shading frame faces the incoming ray, as the vertex's facing normal does.
-    const glm::vec3 facing = vertex.facing;
-    glm::vec3 ns = facing;
-    if (!mesh.normals.empty()) {
-      glm::vec3 n = (1 - hit.u - hit.v) * mesh.normal(tri.x, time) + hit.u * mesh.normal(tri.y, time) +
-                    hit.v * mesh.normal(tri.z, time);
-      if (glm::dot(n, n) > 0) ns = glm::normalize(glm::dot(n, facing) < 0 ? -n : n);
-    }
+  for (int segments = 1; !b.active_.empty(); ++segments) {
     const uint32_t bounce = uint32_t(segments - 1);
-    Point2 choices = samples.get(Dimension::choices, bounce);
-    glm::vec3 reflectance = albedo * inv_pi;
-
     // At the last vertex a BSDF direction could only find an emitter, which light sampling
     // finds alone, by solid angle nearly in proportion to the integrand: there the light
     // sample takes the full weight and the path ends, one closest-hit ray short.
-    const bool samples_lights = settings.strategy != LightStrategy::bsdf_only && !view.lights.empty();
     const bool last = segments + 1 == settings.max_segments;
+
+    b.rays_.resize(b.active_.size());
+    b.hits_.resize(b.active_.size());
+    for (size_t k = 0; k < b.active_.size(); ++k) {
+      const auto& path = b.paths_[b.active_[k]];
+      b.rays_[k] = {path.origin, path.direction, std::numeric_limits<float>::infinity(), path.time};
+    }
+    clock.lap(&PathProfile::rest);
+    view.tracer.intersect(b.rays_, b.hits_);
+    clock.lap(&PathProfile::embree);
+    if (b.profile) b.profile->closest_rays += b.rays_.size();
+
+    // Emission where the paths arrive, and the vertices they scatter at.
+    b.scattering_paths_.clear();
+    b.scattering_.clear();
+    for (size_t k = 0; k < b.active_.size(); ++k) {
+      const Hit& hit = b.hits_[k];
+      if (!hit.found()) continue;
+      auto& path = b.paths_[b.active_[k]];
+      const Mesh& mesh = view.scene.meshes[hit.mesh];
+      const Material& material = view.scene.materials[mesh.material];
+      const PathVertex vertex = path_vertex(mesh, hit, path.direction, path.time);
+      const glm::uvec3 tri = vertex.triangle;
+      if (material.emissive() && vertex.cos_out > 0) {
+        float weight = 1.0f;
+        if (segments > 1 && settings.strategy == LightStrategy::light_only) weight = 0.0f;
+        if (segments > 1 && settings.strategy == LightStrategy::mis) {
+          float light_pdf = view.lights.pdf_area(hit.mesh, hit.triangle, path.previous, vertex.p, path.time) * hit.t *
+                            hit.t / vertex.cos_out;
+          weight = power_heuristic(path.bsdf_pdf, light_pdf);
+        }
+        path.radiance += weight * path.throughput *
+                         surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
+      }
+      if (segments >= settings.max_segments) continue;
+      const glm::vec3 albedo =
+          surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
+      if (!reflects(albedo)) continue;
+      // The shading frame faces the incoming ray, as the vertex's facing normal does.
+      glm::vec3 ns = vertex.facing;
+      if (!mesh.normals.empty()) {
+        glm::vec3 m = (1 - hit.u - hit.v) * mesh.normal(tri.x, path.time) + hit.u * mesh.normal(tri.y, path.time) +
+                      hit.v * mesh.normal(tri.z, path.time);
+        if (glm::dot(m, m) > 0) ns = glm::normalize(glm::dot(m, vertex.facing) < 0 ? -m : m);
+      }
+      b.scattering_paths_.push_back(b.active_[k]);
+      b.scattering_.push_back({vertex, ns, albedo});
+    }
+    clock.lap(&PathProfile::rest);
+
+    const size_t scattering = b.scattering_paths_.size();
+    const bool samples_bsdf = !(last && samples_lights);
+    b.choices_.resize(scattering);
+    samples.draw(Dimension::choices, bounce, b.scattering_paths_, b.choices_);
     if (samples_lights) {
-      LightSample light = view.lights.sample(choices.x, samples.get(Dimension::light, bounce), p, time);
-      glm::vec3 to_light = light.position - p;
-      float distance2 = glm::dot(to_light, to_light);
-      glm::vec3 wi = to_light / std::sqrt(distance2);
-      float cos_light = -glm::dot(light.normal, wi), cos_surface = glm::dot(ns, wi);
-      if (cos_light > 0 && cos_surface > 0 && glm::dot(wi, facing) > 0) {
-        const ShadowRay shadow = shadow_ray(vertex, wi, light.position);
-        if (!view.tracer.occluded(shadow.origin, shadow.direction, shadow.t_max, time)) {
+      b.light_points_.resize(scattering);
+      samples.draw(Dimension::light, bounce, b.scattering_paths_, b.light_points_);
+    }
+    if (samples_bsdf) {
+      b.bsdf_points_.resize(scattering);
+      samples.draw(Dimension::bsdf, bounce, b.scattering_paths_, b.bsdf_points_);
+    }
+    clock.lap(&PathProfile::sampling);
+
+    b.shadow_rays_.clear();
+    b.shadowed_.clear();
+    b.next_.clear();
+    for (size_t k = 0; k < scattering; ++k) {
+      const uint32_t id = b.scattering_paths_[k];
+      auto& path = b.paths_[id];
+      const auto& [vertex, ns, albedo] = b.scattering_[k];
+      const Point2 choices = b.choices_[k];
+      const glm::vec3 reflectance = albedo * inv_pi;
+      if (samples_lights) {
+        LightSample light = view.lights.sample(choices.x, b.light_points_[k], vertex.p, path.time);
+        glm::vec3 to_light = light.position - vertex.p;
+        float distance2 = glm::dot(to_light, to_light);
+        glm::vec3 wi = to_light / std::sqrt(distance2);
+        float cos_light = -glm::dot(light.normal, wi), cos_surface = glm::dot(ns, wi);
+        if (cos_light > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0) {
+          const ShadowRay shadow = shadow_ray(vertex, wi, light.position);
           float light_pdf = light.pdf_area * distance2 / cos_light;
-          float weight = settings.strategy == LightStrategy::mis && !last
-                             ? power_heuristic(light_pdf, cos_surface * inv_pi)
-                             : 1.0f;
-          radiance += weight * throughput * reflectance * cos_surface * light.radiance / light_pdf;
+          float weight =
+              settings.strategy == LightStrategy::mis && !last ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
+          b.shadow_rays_.push_back({shadow.origin, shadow.direction, shadow.t_max, path.time});
+          b.shadowed_.push_back({id, weight * path.throughput * reflectance * cos_surface * light.radiance / light_pdf});
         }
       }
-    }
+      if (!samples_bsdf) continue;
 
-    if (last && samples_lights) break;
-
-    glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(samples.get(Dimension::bsdf, bounce)));
-    float cos_surface = glm::dot(ns, wi);
-    if (glm::dot(wi, facing) <= 0 || cos_surface <= 0) break;  // below the true surface
-    throughput *= albedo;  // f cos / pdf for a cosine-distributed direction
-    bsdf_pdf = cos_surface * inv_pi;
-    if (settings.roulette_segments > 0 && segments >= settings.roulette_segments) {
-      float survive = std::min(1.0f, std::max({throughput.x, throughput.y, throughput.z}));
-      survive = std::max(survive, 0.05f);
-      if (choices.y >= survive) break;
-      throughput /= survive;
+      glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(b.bsdf_points_[k]));
+      float cos_surface = glm::dot(ns, wi);
+      if (glm::dot(wi, vertex.facing) <= 0 || cos_surface <= 0) continue;  // below the true surface
+      path.throughput *= albedo;  // f cos / pdf for a cosine-distributed direction
+      path.bsdf_pdf = cos_surface * inv_pi;
+      if (settings.roulette_segments > 0 && segments >= settings.roulette_segments) {
+        float survive = std::min(1.0f, std::max({path.throughput.x, path.throughput.y, path.throughput.z}));
+        survive = std::max(survive, 0.05f);
+        if (choices.y >= survive) continue;
+        path.throughput /= survive;
+      }
+      path.previous = vertex.p;
+      path.origin = leaving(vertex, wi);
+      path.direction = wi;
+      b.next_.push_back(id);
     }
-    previous = p;
-    origin = leaving(vertex, wi);
-    direction = wi;
+    b.blocked_.resize(b.shadow_rays_.size());
+    clock.lap(&PathProfile::rest);
+    view.tracer.occluded(b.shadow_rays_, b.blocked_);
+    clock.lap(&PathProfile::embree);
+    if (b.profile) b.profile->shadow_rays += b.shadow_rays_.size();
+    for (size_t k = 0; k < b.shadowed_.size(); ++k)
+      if (!b.blocked_[k]) b.paths_[b.shadowed_[k].path].radiance += b.shadowed_[k].contribution;
+    std::swap(b.active_, b.next_);
   }
-  return radiance;
+  for (size_t k = 0; k < n; ++k) radiance[k] = b.paths_[k].radiance;
+  clock.lap(&PathProfile::rest);
 }
 
 }  // namespace pmj

@@ -1,5 +1,6 @@
 #include "render/ray_tracer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,11 +14,68 @@ namespace {
                            std::to_string(int(rtcGetDeviceError(device))) + ")");
 }
 
+// Embree's packet types and calls by width.
+template <int N>
+struct Packet;
+template <>
+struct Packet<4> {
+  using RayHit = RTCRayHit4;
+  using Ray = RTCRay4;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) { rtcIntersect4(valid, s, c, r); }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) { rtcOccluded4(valid, s, c, r); }
+};
+template <>
+struct Packet<8> {
+  using RayHit = RTCRayHit8;
+  using Ray = RTCRay8;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) { rtcIntersect8(valid, s, c, r); }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) { rtcOccluded8(valid, s, c, r); }
+};
+template <>
+struct Packet<16> {
+  using RayHit = RTCRayHit16;
+  using Ray = RTCRay16;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) { rtcIntersect16(valid, s, c, r); }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) { rtcOccluded16(valid, s, c, r); }
+};
+
+// Lane i of a packet's rays from `ray`; an untraceable ray's lane is left out (valid 0).
+template <class PacketRay>
+int fill_lane(PacketRay& packet, int i, const Ray& ray) {
+  packet.org_x[i] = ray.origin.x, packet.org_y[i] = ray.origin.y, packet.org_z[i] = ray.origin.z;
+  packet.dir_x[i] = ray.direction.x, packet.dir_y[i] = ray.direction.y, packet.dir_z[i] = ray.direction.z;
+  packet.tnear[i] = 0.0f;
+  packet.tfar[i] = ray.t_max;
+  packet.time[i] = ray.time;
+  packet.mask[i] = ~0u;
+  packet.id[i] = 0;
+  packet.flags[i] = 0;
+  return traceable(ray.origin, ray.direction, ray.t_max) ? -1 : 0;
+}
+
+constexpr Ray idle_lane{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), 0.0f, 0.0f};
+
 }  // namespace
 
-RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
+std::string_view intersection_name(Intersection intersection) {
+  switch (intersection) {
+    case Intersection::watertight: return "watertight";
+    case Intersection::fast: return "fast";
+  }
+  return {};
+}
+
+std::optional<Intersection> parse_intersection(std::string_view name) {
+  for (Intersection i : all_intersections)
+    if (intersection_name(i) == name) return i;
+  return std::nullopt;
+}
+
+RayTracer::RayTracer(const Scene& scene, Intersection intersection) : intersection_(intersection) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) embree_failed(nullptr, "creating a device");
+  if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) packet_width_ = 16;
+  else if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) packet_width_ = 8;
   scene_ = rtcNewScene(device_);
   if (intersection == Intersection::watertight) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
@@ -83,6 +141,66 @@ bool RayTracer::occluded(glm::vec3 o, glm::vec3 d, float t_max, float time) cons
   ray.mask = ~0u;
   rtcOccluded1(scene_, &context, &ray);
   return ray.tfar < 0.0f;  // Embree marks an occluded ray with tfar = -inf
+}
+
+template <int N>
+void RayTracer::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  for (size_t first = 0; first < rays.size(); first += N) {
+    const int lanes = int(std::min<size_t>(N, rays.size() - first));
+    typename Packet<N>::RayHit packet;
+    int valid[N];
+    for (int i = 0; i < N; ++i) {
+      // Lanes past the last ray are filled too, so that Embree reads defined values there.
+      const int v = fill_lane(packet.ray, i, i < lanes ? rays[first + i] : idle_lane);
+      valid[i] = i < lanes ? v : 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    Packet<N>::intersect(valid, scene_, &context, &packet);
+    for (int i = 0; i < lanes; ++i) {
+      Hit& hit = hits[first + i];
+      if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        hit.mesh = Hit::no_hit;
+        continue;
+      }
+      hit = {packet.ray.tfar[i], packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i]};
+    }
+  }
+}
+
+template <int N>
+void RayTracer::occluded_packets(std::span<const Ray> rays, std::span<uint8_t> blocked) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  for (size_t first = 0; first < rays.size(); first += N) {
+    const int lanes = int(std::min<size_t>(N, rays.size() - first));
+    typename Packet<N>::Ray packet;
+    int valid[N];
+    for (int i = 0; i < N; ++i) {
+      const int v = fill_lane(packet, i, i < lanes ? rays[first + i] : idle_lane);
+      valid[i] = i < lanes ? v : 0;
+    }
+    Packet<N>::occluded(valid, scene_, &context, &packet);
+    // Embree marks an occluded ray with tfar = -inf; an untraceable ray counts as occluded.
+    for (int i = 0; i < lanes; ++i) blocked[first + i] = !valid[i] || packet.tfar[i] < 0.0f;
+  }
+}
+
+void RayTracer::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
+  switch (packet_width_) {
+    case 16: return intersect_packets<16>(rays, hits);
+    case 8: return intersect_packets<8>(rays, hits);
+    default: return intersect_packets<4>(rays, hits);
+  }
+}
+
+void RayTracer::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const {
+  switch (packet_width_) {
+    case 16: return occluded_packets<16>(rays, blocked);
+    case 8: return occluded_packets<8>(rays, blocked);
+    default: return occluded_packets<4>(rays, blocked);
+  }
 }
 
 bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max) {

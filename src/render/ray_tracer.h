@@ -1,7 +1,12 @@
-// Embree 3 behind a small interface: closest hit and occlusion of single rays.
+// Embree 3 behind a small interface: closest hit and occlusion of single rays, and of
+// batches of rays, traced in packets of the machine's native width.
 #pragma once
 
+#include <cstdint>
 #include <limits>
+#include <optional>
+#include <span>
+#include <string_view>
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
@@ -12,18 +17,31 @@ namespace pmj {
 
 struct Hit {
   float t;
-  uint32_t mesh, triangle;
-  float u, v;  // barycentrics of vertices 1 and 2
+  uint32_t mesh, triangle;  // mesh is no_hit where the ray hit nothing (batches)
+  float u, v;               // barycentrics of vertices 1 and 2
+  static constexpr uint32_t no_hit = ~0u;
+  bool found() const { return mesh != no_hit; }
+};
+
+// A ray of a batch: origin + t direction, t in (0, t_max), at normalised shutter time `time`.
+struct Ray {
+  glm::vec3 origin, direction;
+  float t_max, time;
 };
 
 // How Embree tests triangles: watertight (its robust mode, in which no ray slips between two
-// triangles that share an edge), or its faster default, which can miss at edges. The
-// renderer is watertight; benchmarks measure what that costs.
+// triangles that share an edge), or its faster default, which can miss at edges.
 enum class Intersection { watertight, fast };
+inline constexpr Intersection all_intersections[] = {Intersection::watertight, Intersection::fast};
+// Why fast: docs/findings/intersection.md.
+inline constexpr Intersection default_intersection = Intersection::fast;
+
+std::string_view intersection_name(Intersection intersection);
+std::optional<Intersection> parse_intersection(std::string_view name);
 
 class RayTracer {
  public:
-  explicit RayTracer(const Scene& scene, Intersection intersection = Intersection::watertight);
+  explicit RayTracer(const Scene& scene, Intersection intersection = default_intersection);
   ~RayTracer();
   RayTracer(const RayTracer&) = delete;
   RayTracer& operator=(const RayTracer&) = delete;
@@ -33,6 +51,13 @@ class RayTracer {
   bool intersect(glm::vec3 origin, glm::vec3 direction, Hit& hit,
                  float t_max = std::numeric_limits<float>::infinity(), float time = 0.0f) const;
   bool occluded(glm::vec3 origin, glm::vec3 direction, float t_max, float time = 0.0f) const;
+  // The same for a batch, in packets: hits[k] for rays[k] (hits[k].found() false if none);
+  // blocked[k] for rays[k]. A lane's result does not depend on the rays beside it.
+  void intersect(std::span<const Ray> rays, std::span<Hit> hits) const;
+  void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+  // Lanes per packet: 16 with AVX-512, 8 with AVX2, 4 otherwise (Embree's native widths).
+  int packet_width() const { return packet_width_; }
+  Intersection intersection() const { return intersection_; }
   // For benchmarks that measure Embree's packet API on the same scene.
   RTCScene embree_scene() const { return scene_; }
   // The context such calls take: rays of unrelated directions.
@@ -44,8 +69,15 @@ class RayTracer {
   }
 
  private:
+  template <int N>
+  void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const;
+  template <int N>
+  void occluded_packets(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+
   RTCDevice device_;
   RTCScene scene_;
+  Intersection intersection_;
+  int packet_width_ = 4;
 };
 
 // Whether Embree accepts the ray: finite, every coordinate within about 1.8e18. The loader

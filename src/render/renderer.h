@@ -32,9 +32,11 @@ enum class ClassSplit { sequence, even_odd };
 
 // Adds `count` samples to every pixel of `film`, each continuing its own index: pixel p
 // gets samples [p.next, p.next + count).
+// With `profile`, the time the pass's paths spend in Embree, drawing samples and in the rest
+// is added to it, summed over the threads.
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,
                       Film& film, uint32_t count, SampleLayout layout = {},
-                      ClassSplit classes = ClassSplit::sequence);
+                      ClassSplit classes = ClassSplit::sequence, PathProfile* profile = nullptr);
 
 // The same with a count per pixel (row-major; 0 leaves a pixel alone): adaptive sampling.
 PassStats render_pass(const SceneView& view, const Sequence& sequence, const PathSettings& settings,

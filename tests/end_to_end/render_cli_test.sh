@@ -158,6 +158,16 @@ for mode in blocks blue-noise; do
 done
 same_pixels "$work/blocks-1.exr" "$work/blue-noise-1.exr" && fail "blocks and blue-noise gave the same image"
 
+# Intersection modes: recorded, the same across threads, kept by a resume.
+render --spp 8 --intersection watertight --threads 1 -o "$work/wt-1.exr" || fail "watertight render: $(cat "$work/log")"
+render --spp 8 --intersection watertight --threads 2 -o "$work/wt-2.exr" || fail "watertight render, 2 threads"
+same_pixels "$work/wt-1.exr" "$work/wt-2.exr" || fail "watertight renders with 1 and 2 threads differ"
+oiiotool --info -v "$work/wt-1.exr" | grep -q 'pmjtrace.intersection: "watertight"' || fail "the EXR does not record watertight"
+oiiotool --info -v "$work/t1.exr" | grep -q 'pmjtrace.intersection: "fast"' || fail "the EXR does not record the default, fast"
+render --spp 2 --intersection watertight -o "$work/wt-r.exr" || fail "watertight render of 2 spp"
+"$pmjtrace" render "$scene" --resume "$work/wt-r.exr" --spp 8 2> "$work/log" || fail "watertight resume: $(cat "$work/log")"
+same_pixels "$work/wt-1.exr" "$work/wt-r.exr" || fail "a resume did not continue the watertight render"
+
 # Bad input: a message naming the problem, a non-zero exit, no EXR.
 expect_error() {  # expect_error PATTERN ARGS...
   local pattern=$1; shift
@@ -201,5 +211,7 @@ expect_error "cannot be paired" "$scene" --pairing naive --sequence random
 expect_error "differs from the stratified stored" "$dof" --resume "$work/s4.exr" --pairing naive
 expect_error "not in" "$scene" --screen-space sideways
 expect_error "loses its strata" "$scene" --screen-space blue-noise --sequence halton-owen
+expect_error "not in" "$scene" --intersection leaky
+expect_error "differs from the watertight stored" "$scene" --resume "$work/wt-r.exr" --spp 16 --intersection fast
 
 exit $((failures > 0))

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -106,22 +107,21 @@ struct FloorUnderLight {
 };
 
 // Sample `index` of pattern (trial, dimension pair): a trial is a domain, as a pixel is for
-// the renderer. A path from the floor to the light (whose black surface ends it) draws the
-// pairs of its first bounce only, and at() would throw on any other.
+// the renderer, and path k of a trial's batch is its sample k. A path from the floor to the
+// light (whose black surface ends it) draws the pairs of its first bounce only, and at()
+// would throw on any other.
 template <class S>
 class TrialSamples {
  public:
   TrialSamples(const S& sequence, uint64_t trial) {
     for (uint32_t d = 0; d < pair_count(1); ++d) patterns_.push_back(sequence.pattern(trial, d));
   }
-  void start(uint32_t index) { index_ = index; }
-  Point2 get(Dimension dimension, uint32_t bounce = 0) const {
-    return patterns_.at(pair_index(dimension, bounce)).sample(index_);
+  void draw(Dimension dimension, uint32_t bounce, std::span<const uint32_t> paths, std::span<Point2> out) const {
+    for (size_t k = 0; k < paths.size(); ++k) out[k] = patterns_.at(pair_index(dimension, bounce)).sample(paths[k]);
   }
 
  private:
   std::vector<typename S::Pattern> patterns_;
-  uint32_t index_ = 0;
 };
 
 struct Estimate {
@@ -137,13 +137,14 @@ Estimate estimate_radiance(const SceneView& view, const Sequence& sequence, glm:
   std::vector<double> means(trials);
   std::visit(
       [&](const auto& seq) {
+        const std::vector<PathStart> starts(count, PathStart{origin, direction, 0.0f});
+        std::vector<glm::vec3> radiance(count);
+        PathBuffers buffers;
         for (uint32_t t = 0; t < trials; ++t) {
           TrialSamples samples(seq, t);
+          trace_paths(view, settings, starts, samples, radiance, buffers);
           double sum = 0;
-          for (uint32_t i = 0; i < count; ++i) {
-            samples.start(i);
-            sum += trace_path(view, origin, direction, samples, settings).x;  // grey: any channel
-          }
+          for (const glm::vec3& l : radiance) sum += l.x;  // grey: any channel
           means[t] = sum / count;
         }
       },

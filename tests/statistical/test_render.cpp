@@ -6,7 +6,6 @@
 
 #include <tbb/global_control.h>
 
-#include "bench/lane_wavefront.h"
 #include "film/exr_file.h"
 #include "render/gltf_scene.h"
 #include "render/renderer.h"
@@ -97,28 +96,6 @@ TEST_F(Furnace, MatchesTheClosedFormWithRussianRoulette) {
   for (const char* name : {"random", "pmj02", "sobol-owen"}) {
     auto [mean, se] = mean_over_seeds(s.view(), name, {64, 1, LightStrategy::mis}, 128);
     EXPECT_NEAR(mean, expected, 4.5 * se + 1e-4 * expected) << name << ", standard error " << se;
-  }
-}
-
-// bench-render's vectorised tracer solves the same problem, watertight or not: its mean over
-// 16 images of 32x32 paths (one path each, independent) lies within 4.5 standard errors of
-// the closed form at 5 segments. Dropping the albedo's 1/pi, or sampling by area without
-// dividing by the area density, misses by far more.
-TEST_F(Furnace, VectorisedBenchTracerMatchesTheClosedForm) {
-  if (!lane_wavefront_supported()) GTEST_SKIP() << "the vectorised tracer needs AVX2 and FMA";
-  LoadedScene s = load(path);
-  const RayTracer fast(s.scene, Intersection::fast);
-  const double expected = emission * (1 - std::pow(albedo, 5)) / (1 - albedo);
-  for (const RayTracer* tracer : {static_cast<const RayTracer*>(&s.tracer), &fast}) {
-    const SceneView view{s.scene, *tracer, s.lights};
-    double sum = 0, sum_squares = 0, paths = 0;
-    for (uint32_t seed = 1; seed <= 16; ++seed) {
-      const LaneWavefrontImage image = render_lane_wavefront(view, 32, 32, 5, 256, seed);
-      sum += image.sum.x, sum_squares += image.sum_squares.x, paths += 32 * 32;
-    }
-    const double mean = sum / paths, se = std::sqrt((sum_squares / paths - mean * mean) / (paths - 1));
-    EXPECT_NEAR(mean, expected, 4.5 * se + 1e-4 * expected)
-        << (tracer == &fast ? "robust mode off" : "watertight") << ", standard error " << se;
   }
 }
 

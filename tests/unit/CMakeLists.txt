@@ -6,6 +6,7 @@ add_executable(pmjtrace_unit_tests
   test_image_comparison.cpp
   test_metadata.cpp
   test_pairing.cpp
+  test_ray_batches.cpp
   test_reference_files.cpp
   test_scene_loading.cpp
   test_screen_space.cpp

@@ -58,8 +58,8 @@ struct Counts {
 // origin when near > 0); from each hit (on whichever triangle the ray meets first), rays in
 // random directions, leaving as the integrator's do.
 Counts spawn_from_hits(const Scene& scene, SplitMix64& rng, int rays_per_triangle, int spawned_per_hit,
-                       double near = 0) {
-  RayTracer tracer(scene);
+                       double near = 0, Intersection intersection = default_intersection) {
+  RayTracer tracer(scene, intersection);
   const Mesh& mesh = scene.meshes[0];
   Counts counts;
   for (glm::uvec3 tri : mesh.triangles) {
@@ -104,25 +104,33 @@ Counts spawn_from_hits(const Scene& scene, SplitMix64& rng, int rays_per_triangl
   return counts;
 }
 
-TEST(OffsetRayOrigin, SpawnedRaysNeverHitTheirOwnTriangle) {
+class SpawnedRays : public testing::TestWithParam<Intersection> {};
+
+TEST_P(SpawnedRays, NeverHitTheirOwnTriangle) {
   SplitMix64 rng(2024);
   Counts total;
   for (double scale : {1e-3, 1e-1, 1.0, 1e2, 1e4})
     for (double distance : {0.0, 1e2, 1e4}) {
       Scene scene = random_triangles(rng, 200, scale, distance * on_unit_sphere(rng));
-      Counts c = spawn_from_hits(scene, rng, 4, 20);
+      Counts c = spawn_from_hits(scene, rng, 4, 20, 0, GetParam());
       std::ostringstream stream;
       stream << "scale " << scale << ", distance " << distance;
       const std::string what = stream.str();
       c.print(what);
       EXPECT_EQ(c.self_hits, 0) << what;
       // Triangles an ulp or so across at 1e4 can round to slivers the aim misses; the rest
-      // must be hit, or there is little to test.
-      EXPECT_GT(c.hits, c.primary * 9 / 10) << what;
+      // must be hit, or there is little to test. Embree's fast test misses more of those
+      // slivers (a fifth of the rays at scale 1e-3, distance 1e4), the watertight one few.
+      if (GetParam() == Intersection::watertight) {
+        EXPECT_GT(c.hits, c.primary * 9 / 10) << what;
+      }
       total.add(c);
     }
   total.print("total");
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, SpawnedRays, testing::ValuesIn(all_intersections),
+                         [](const auto& info) { return std::string(intersection_name(info.param)); });
 
 // Large triangles through the origin, hit near it: the hit point is tiny, but its rounding
 // error (and Embree's) is of the size of the vertices. An offset scaled by the hit point
