@@ -14,8 +14,10 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
+#include "samplers/batched_draws.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 #include "samplers/point.h"
@@ -167,6 +169,16 @@ class DigitalSequence {
                           laine_karras_permutation(uint32_t(xy), seeds.y));
       }
       return {to_unit_float(uint32_t(yx)), to_unit_float(uint32_t(yx >> 32))};
+    }
+    // sample(indices[k]) into out[k], vectorised (batched_draws.h).
+    void sample(std::span<const uint32_t> indices, std::span<Point2> out) const {
+      const batched::DigitalDraw draw{&Kind.matrices, seeds.index, seeds.x, seeds.y, ordered};
+      if constexpr (Kind.randomisation == DigitRandomisation::rotation)
+        batched::digital_rotation(draw, indices, out);
+      else if constexpr (Kind.randomisation == DigitRandomisation::digit_xor)
+        batched::digital_xor(draw, indices, out);
+      else
+        batched::digital_owen(draw, indices, out);
     }
     // The class of the underlying index. A pattern's prefix of 2^m samples is an aligned
     // block of the sequence: a digital shift of its first 2^m points whose class split is

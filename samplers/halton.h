@@ -9,7 +9,9 @@
 // stratification of the unshifted sequence.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include "samplers/bits.h"
@@ -52,6 +54,11 @@ class HaltonSequence {
       else
         return {to_unit_float(scrambled_radical_inverse(base_x, n, x_seed)),
                 to_unit_float(scrambled_radical_inverse(base_y, n, y_seed))};
+    }
+    // sample(indices[k]) into out[k], one by one: the digit loops divide 64-bit integers by
+    // the base, and x86's vector instructions have no integer division.
+    void sample(std::span<const uint32_t> indices, std::span<Point2> out) const {
+      for (size_t k = 0; k < indices.size(); ++k) out[k] = sample(indices[k]);
     }
     // Classes by the pattern's own index: exact halves of every aligned block of 4; the
     // base-2 coordinate's strips at 2^k for odd k are all the structure they keep.

@@ -40,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "samplers/batched_draws.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 #include "samplers/point.h"
@@ -141,6 +142,19 @@ class ProgressiveJitteredSequence {
         return {to_unit_float(nested_uniform_scramble(p[0], s.x_seed)),
                 to_unit_float(nested_uniform_scramble(p[1], s.y_seed))};
       }
+    }
+    // sample(indices[k]) into out[k]. pj and pmj read their first table, every pattern's
+    // first 2^16 samples, vectorised (batched_draws.h), and redraw the indices past it one by
+    // one: each further table is found by hashes of its block. Blue noise draws one by one
+    // throughout: its shuffle scrambles as many digits as each index has, its symmetries
+    // differ by block, and its tables hold 4096 samples.
+    void sample(std::span<const uint32_t> indices, std::span<Point2> out) const {
+      if constexpr (!blue_noise)
+        batched::jittered_owen({block0_.table, uint32_t(tables_->log2_size()), block0_.shuffle_seed,
+                                block0_.x_seed, block0_.y_seed},
+                               indices, out);
+      for (size_t k = 0; k < indices.size(); ++k)
+        if (blue_noise || indices[k] >> tables_->log2_size()) out[k] = sample(indices[k]);
     }
     // The paper's rule on the table's own index (see bits.h), so that a shuffled pattern's
     // classes are the table's.

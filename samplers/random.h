@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 
+#include "samplers/batched_draws.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 #include "samplers/point.h"
@@ -23,6 +25,10 @@ class RandomSequence {
     Point2 sample(uint32_t index) const {
       uint64_t bits = mix64(key ^ (uint64_t(index) * 0xd1b54a32d192ed03ull));
       return {to_unit_float(high_word(bits)), to_unit_float(low_word(bits))};
+    }
+    // sample(indices[k]) into out[k], vectorised (batched_draws.h).
+    void sample(std::span<const uint32_t> indices, std::span<Point2> out) const {
+      batched::random_hash(key, indices, out);
     }
     // Any split of independent samples gives two independent estimates; the PMJ rule is
     // kept so that every sequence's classes split each power-of-two prefix evenly.

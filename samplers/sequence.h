@@ -6,6 +6,9 @@
 //   S::Pattern pattern(uint64_t domain, uint32_t dimension) const;
 // and a Pattern with
 //   Point2 sample(uint32_t index) const;      // any index, in any order: random access
+//   void sample(std::span<const uint32_t> indices, std::span<Point2> out) const;
+//                                             // the same at many indices, bit for bit, and
+//                                             // vectorised where it pays (batched_draws.h)
 //   int sample_class(uint32_t index) const;   // 0 (class A) or 1 (class B), O(1)
 // A domain is what the renderer calls a pixel and `integrate` a trial; a dimension is a 2D
 // dimension pair within it. Different (domain, dimension) give decorrelated patterns.

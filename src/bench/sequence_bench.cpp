@@ -3,11 +3,15 @@
 #include "bench/sequence_bench.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "bench/timing.h"
+#include "samplers/batched_draws.h"
 #include "samplers/sequence.h"
 
 namespace pmj {
@@ -16,14 +20,22 @@ namespace {
 
 // Keeps the compiler from discarding the work whose time we measure.
 volatile float sink;
+// What the draw loops keep of each point: its bits, xored. An integer xor costs a cycle; a
+// float sum would chain each draw to the last by an addition's latency, which a batch's draws,
+// a few cycles each, would wait on.
+volatile uint32_t draw_sink;
+uint32_t bits_of(Point2 p) { return std::bit_cast<uint32_t>(p.x) ^ std::bit_cast<uint32_t>(p.y); }
+
+constexpr uint32_t generation_sizes[3] = {4096, 65536, 1u << 20};
+constexpr std::array<uint32_t, 3> batch_sizes = {8, 16, 64};
 
 struct Figures {
-  double generate[3];  // seconds per sample at the sizes below
+  double generate[3];  // seconds per sample at the sizes above
   double draw;         // seconds per 2D draw from a prepared pattern, random index
   double setup_draw;   // seconds per pattern setup plus one draw
+  std::array<double, batch_sizes.size()> batched;  // seconds per draw, in batches of each size
   size_t table_bytes;
 };
-constexpr uint32_t generation_sizes[3] = {4096, 65536, 1u << 20};
 
 template <class S>
 Figures measure(const S& seq, double min_seconds) {
@@ -59,21 +71,30 @@ Figures measure(const S& seq, double min_seconds) {
   }
   for (uint32_t& i : indices) i = rng.below(1u << 16);
   f.draw = 1 / best_rate(min_seconds, draws, [&] {
-    float acc = 0;
-    for (uint32_t k = 0; k < draws; ++k) {
-      Point2 p = prepared[k % patterns].sample(indices[k]);
-      acc += p.x + p.y;
-    }
-    sink = acc;
+    uint32_t acc = 0;
+    for (uint32_t k = 0; k < draws; ++k) acc ^= bits_of(prepared[k % patterns].sample(indices[k]));
+    draw_sink = acc;
   });
+  // The same draws, each batch of consecutive indices from one pattern, the results consumed
+  // as above.
+  for (size_t b = 0; b < batch_sizes.size(); ++b) {
+    const uint32_t size = batch_sizes[b];
+    f.batched[b] = 1 / best_rate(min_seconds, draws, [&] {
+      uint32_t acc = 0;
+      for (uint32_t k = 0; k < draws; k += size) {
+        prepared[(k / size) % patterns].sample(std::span(indices).subspan(k, size), std::span(out).first(size));
+        for (uint32_t m = 0; m < size; ++m) acc ^= bits_of(out[m]);
+      }
+      draw_sink = acc;
+    });
+  }
   f.setup_draw = 1 / best_rate(min_seconds, draws, [&] {
-    float acc = 0;
+    uint32_t acc = 0;
     for (uint32_t k = 0; k < draws; ++k) {
       uint32_t p = k % patterns;
-      Point2 s = seq.pattern(domains[p], dimensions[p]).sample(indices[k]);
-      acc += s.x + s.y;
+      acc ^= bits_of(seq.pattern(domains[p], dimensions[p]).sample(indices[k]));
     }
-    sink = acc;
+    draw_sink = acc;
   });
   if constexpr (requires { S::kind; }) {
     const auto& tables = JitterTables::get(S::kind);
@@ -91,6 +112,7 @@ void run_sequence_bench(const std::vector<std::string>& sequences, double second
     for (const auto& info : sequence_catalogue()) names.emplace_back(info.name);
   auto floor = std::get<RandomSequence>(make_sequence("random", 1));
   Figures random = measure(floor, seconds);
+  std::vector<Figures> figures;
 
   std::printf(
       "single thread. gen N: the first N samples of one pattern (table sequences: the table\n"
@@ -103,13 +125,29 @@ void run_sequence_bench(const std::vector<std::string>& sequences, double second
               "Mdraw/s", "", "Mdraw/s", "", "MiB");
   for (const auto& name : names) {
     Sequence seq = make_sequence(name, 1);
-    Figures f = std::visit([&](const auto& s) { return measure(s, seconds); }, seq);
+    const Figures& f = figures.emplace_back(std::visit([&](const auto& s) { return measure(s, seconds); }, seq));
     auto rate = [](double seconds) { return seconds > 0 ? 1e-6 / seconds : 0.0; };
     std::printf("%-12s %9.3g %9.3g %9.3g  %9.1f %6.2f  %9.1f %6.2f  %9.2f\n", name.c_str(),
                 rate(f.generate[0]), rate(f.generate[1]), rate(f.generate[2]), 1e-6 / f.draw,
                 f.draw / random.draw, 1e-6 / f.setup_draw, f.setup_draw / random.setup_draw,
                 double(f.table_bytes) / (1 << 20));
     std::printf("%-12s %9s %9s %9s  %9.2f ns\n", "", "", "", "", 1e9 * f.draw);
+  }
+
+  std::printf(
+      "\nbatched draws, on %s: the draws above, B at a time from one prepared pattern, by\n"
+      "sample(indices, out). x: the rate over draw's.\n\n",
+      std::string(batched::target_name(batched::current_target())).c_str());
+  std::printf("%-12s %9s", "sequence", "draw");
+  for (uint32_t size : batch_sizes) std::printf("  %6s %-2u %6s", "B =", size, "x");
+  std::printf("\n%-12s %9s", "", "Mdraw/s");
+  for (size_t b = 0; b < batch_sizes.size(); ++b) std::printf("  %9s %6s", "Mdraw/s", "");
+  std::printf("\n");
+  for (size_t n = 0; n < names.size(); ++n) {
+    const Figures& f = figures[n];
+    std::printf("%-12s %9.1f", names[n].c_str(), 1e-6 / f.draw);
+    for (double batched : f.batched) std::printf("  %9.1f %6.2f", 1e-6 / batched, f.draw / batched);
+    std::printf("\n");
   }
 }
 

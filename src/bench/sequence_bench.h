@@ -1,5 +1,5 @@
 // `pmjtrace bench`: every sequence's single-thread generation and random-access draw rates,
-// against `random`'s, printed as a table.
+// against `random`'s, then its batched draws' rates against its own draws', printed as tables.
 #pragma once
 
 #include <string>

@@ -36,8 +36,8 @@ struct SampleRequest {
   uint32_t index;
 };
 
-// The draws of a batch's paths from their pixels' patterns. Paths come in pixel order, so a
-// pixel's patterns are made once per dimension drawn.
+// The draws of a batch's paths from their pixels' patterns. Paths come in pixel order: each
+// run of one pixel's paths is one batched draw from the pattern, made once.
 template <class S>
 class BatchSamples {
  public:
@@ -45,9 +45,13 @@ class BatchSamples {
       : sampler_(sampler), requests_(requests) {}
 
   void draw(Dimension dimension, uint32_t bounce, std::span<const uint32_t> paths, std::span<Point2> out) {
-    for (size_t k = 0; k < paths.size(); ++k) {
-      start(paths[k]);
-      out[k] = sampler_.get(dimension, bounce);
+    indices_.resize(paths.size());
+    for (size_t first = 0, end; first < paths.size(); first = end) {
+      start(paths[first]);
+      const SampleRequest& r = requests_[paths[first]];
+      for (end = first; end < paths.size() && requests_[paths[end]].x == r.x && requests_[paths[end]].y == r.y; ++end)
+        indices_[end] = requests_[paths[end]].index;
+      sampler_.get(dimension, bounce, std::span(indices_).subspan(first, end - first), out.subspan(first, end - first));
     }
   }
   int sample_class(uint32_t path) {
@@ -65,6 +69,7 @@ class BatchSamples {
 
   PixelSampler<S>& sampler_;
   std::span<const SampleRequest> requests_;
+  std::vector<uint32_t> indices_;
   bool started_ = false;
   int x_ = 0, y_ = 0;
 };

@@ -3,9 +3,11 @@
 // decision from.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <new>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -92,6 +94,31 @@ class PixelSampler {
     Point2 p = pattern(dimension, bounce, pair).sample(paired_index(pair));
     if (layout_.screen == ScreenSpace::independent) return p;
     return {from_fixed(to_fixed(p.x) ^ shifts_[pair][0]), from_fixed(to_fixed(p.y) ^ shifts_[pair][1])};
+  }
+  // What start(indices[k]) and get(dimension, bounce) give, for every k at once: the
+  // pattern's batched draw (vectorised for the hot sequences), through the same index map and
+  // digit xor. out.size() must be indices.size().
+  void get(Dimension dimension, uint32_t bounce, std::span<const uint32_t> indices, std::span<Point2> out) {
+    const uint32_t pair = pair_index(dimension, bounce);
+    if (pair >= cached) {
+      sequence_.pattern(domain_, pair).sample(indices, out);
+      return;
+    }
+    const Pattern& p = pattern(dimension, bounce, pair);
+    if (const IndexMap* map = maps_[pair]) {
+      // A chunk at a time, so that no batch needs the heap.
+      std::array<uint32_t, 256> mapped;
+      for (size_t k = 0; k < indices.size(); k += mapped.size()) {
+        const size_t n = std::min(mapped.size(), indices.size() - k);
+        for (size_t m = 0; m < n; ++m) mapped[m] = (*map)(indices[k + m]);
+        p.sample(std::span(mapped).first(n), out.subspan(k, n));
+      }
+    } else {
+      p.sample(indices, out);
+    }
+    if (layout_.screen == ScreenSpace::independent) return;
+    const auto [x_shift, y_shift] = shifts_[pair];
+    for (Point2& q : out) q = {from_fixed(to_fixed(q.x) ^ x_shift), from_fixed(to_fixed(q.y) ^ y_shift)};
   }
   // The class of the sample: the split adaptive sampling relies on.
   int sample_class() {
