@@ -70,10 +70,10 @@ Point2 uniform_point(SplitMix64& rng) {
 std::vector<Ray> primary_rays(const Camera& camera, int width, int height) {
   std::vector<Ray> rays;
   rays.reserve(size_t(width) * height);
+  const CameraRays camera_ray(camera, float(width) / float(height));
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      CameraRay r = camera_ray(camera, float(width) / float(height), (float(x) + 0.5f) / float(width),
-                               (float(y) + 0.5f) / float(height), {0.5f, 0.5f});
+      CameraRay r = camera_ray((float(x) + 0.5f) / float(width), (float(y) + 0.5f) / float(height), {0.5f, 0.5f});
       rays.push_back({r.origin, r.direction, std::numeric_limits<float>::infinity(), 0.0f});
     }
   return rays;

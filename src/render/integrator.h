@@ -166,8 +166,9 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     if (b.profile) b.profile->closest_rays += b.rays_.size();
 
     // Emission where the paths arrive, and the vertices they scatter at.
-    b.scattering_paths_.clear();
-    b.scattering_.clear();
+    b.scattering_paths_.resize(b.active_.size());
+    b.scattering_.resize(b.active_.size());
+    size_t scattering = 0;
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const Hit& hit = b.hits_[k];
       if (!hit.found()) continue;
@@ -198,12 +199,12 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
                       hit.v * mesh.normal(tri.z, path.time);
         if (glm::dot(m, m) > 0) ns = glm::normalize(glm::dot(m, vertex.facing) < 0 ? -m : m);
       }
-      b.scattering_paths_.push_back(b.active_[k]);
-      b.scattering_.push_back({vertex, ns, albedo});
+      b.scattering_paths_[scattering] = b.active_[k];
+      b.scattering_[scattering++] = {vertex, ns, albedo};
     }
+    b.scattering_paths_.resize(scattering);
     clock.lap(&PathProfile::rest);
 
-    const size_t scattering = b.scattering_paths_.size();
     const bool samples_bsdf = !(last && samples_lights);
     b.choices_.resize(scattering);
     samples.draw(Dimension::choices, bounce, b.scattering_paths_, b.choices_);
@@ -217,9 +218,10 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     }
     clock.lap(&PathProfile::sampling);
 
-    b.shadow_rays_.clear();
-    b.shadowed_.clear();
-    b.next_.clear();
+    b.shadow_rays_.resize(scattering);
+    b.shadowed_.resize(scattering);
+    b.next_.resize(scattering);
+    size_t shadowed = 0, next = 0;
     for (size_t k = 0; k < scattering; ++k) {
       const uint32_t id = b.scattering_paths_[k];
       auto& path = b.paths_[id];
@@ -237,8 +239,8 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
           float light_pdf = light.pdf_area * distance2 / cos_light;
           float weight =
               settings.strategy == LightStrategy::mis && !last ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
-          b.shadow_rays_.push_back({shadow.origin, shadow.direction, shadow.t_max, path.time});
-          b.shadowed_.push_back({id, weight * path.throughput * reflectance * cos_surface * light.radiance / light_pdf});
+          b.shadow_rays_[shadowed] = {shadow.origin, shadow.direction, shadow.t_max, path.time};
+          b.shadowed_[shadowed++] = {id, weight * path.throughput * reflectance * cos_surface * light.radiance / light_pdf};
         }
       }
       if (!samples_bsdf) continue;
@@ -257,9 +259,12 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       path.previous = vertex.p;
       path.origin = leaving(vertex, wi);
       path.direction = wi;
-      b.next_.push_back(id);
+      b.next_[next++] = id;
     }
-    b.blocked_.resize(b.shadow_rays_.size());
+    b.shadow_rays_.resize(shadowed);
+    b.shadowed_.resize(shadowed);
+    b.next_.resize(next);
+    b.blocked_.resize(shadowed);
     clock.lap(&PathProfile::rest);
     view.tracer.occluded(b.shadow_rays_, b.blocked_);
     clock.lap(&PathProfile::embree);

@@ -212,14 +212,5 @@ bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max) {
   return small(origin) && small(direction) && !std::isnan(t_max);
 }
 
-float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
-  glm::vec3 m = glm::max(glm::max(glm::abs(p0), glm::abs(p1)), glm::abs(p2));
-  return glm::max(glm::max(m.x, m.y), m.z);
-}
-
-glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 ng, glm::vec3 d, float magnitude) {
-  const glm::vec3 n = glm::dot(ng, d) < 0 ? -ng : ng;
-  return p + n * (magnitude * ray_offset_scale + ray_offset_floor);
-}
 
 }  // namespace pmj

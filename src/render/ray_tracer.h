@@ -87,19 +87,26 @@ bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max);
 
 // The largest coordinate magnitude of a triangle's vertices: the scale of the rounding
 // error in a point interpolated on it, and in Embree's intersection test against it.
-float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);
+inline float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
+  glm::vec3 m = glm::max(glm::max(glm::abs(p0), glm::abs(p1)), glm::abs(p2));
+  return glm::max(glm::max(m.x, m.y), m.z);
+}
 
 // The origin for a ray leaving surface point p (on a face with unit geometric normal ng whose
 // vertex_magnitude is `magnitude`) in direction d: pushed off along the normal, to d's side,
 // by an amount proportional to that magnitude, so that float rounding can never re-hit the
 // same face. Scaling by p's own coordinates would not do: a large triangle passing near
 // the origin carries errors of the size of its vertices.
-glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 ng, glm::vec3 d, float magnitude);
-
+//
 // The push is magnitude * ray_offset_scale + ray_offset_floor. An interpolated point is off
 // by a few ulps of the largest vertex coordinate; 2^-16 relative is far above that and still
 // small at scene scale.
 constexpr float ray_offset_scale = 0x1p-16f, ray_offset_floor = 0x1p-24f;
+
+inline glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 ng, glm::vec3 d, float magnitude) {
+  const glm::vec3 n = glm::dot(ng, d) < 0 ? -ng : ng;
+  return p + n * (magnitude * ray_offset_scale + ray_offset_floor);
+}
 
 // A shadow ray stops this fraction of its length short of the light's own surface.
 constexpr float shadow_ray_shortening = 0x1p-10f;

@@ -113,11 +113,11 @@ void render_batch(const SceneView& view, const PathSettings& settings, const Ima
   draw(image.moving, Dimension::time, b.time);
   clock.lap(&PathProfile::sampling);
   b.starts.resize(n);
-  const float aspect = float(image.width) / float(image.height);
+  const CameraRays camera_ray(view.scene.camera, float(image.width) / float(image.height));
   for (size_t k = 0; k < n; ++k) {
     const SampleRequest& r = b.requests[k];
     const float time = image.moving ? b.time[k].x : 0.0f;
-    const CameraRay ray = camera_ray(view.scene.camera, aspect, (float(r.x) + b.pixel[k].x) / float(image.width),
+    const CameraRay ray = camera_ray((float(r.x) + b.pixel[k].x) / float(image.width),
                                      (float(r.y) + b.pixel[k].y) / float(image.height), b.lens[k], time);
     b.starts[k] = {ray.origin, ray.direction, time};
   }
