@@ -12,6 +12,9 @@ add_compile_options(-Wall -Wextra)
 # The rules over sample dimensions and modes are switches without a default: a case they
 # miss is an error, not a warning (sampling/dimensions.h).
 add_compile_options(-Werror=switch)
+# The vectorised kernels (Highway) compute every lane as the scalar formulas do, for the
+# same bits on every instruction set: no product and sum fused into one rounding.
+add_compile_options(-ffp-contract=off)
 # A shared library nothing calls into is not loaded (OpenImageIO costs ~0.18 s at start).
 add_link_options(-Wl,--as-needed)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -47,6 +50,7 @@ find_package(embree 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(glm REQUIRED)
+find_package(hwy REQUIRED)
 find_package(OpenImageIO 2.4 REQUIRED)  # its config needs openimageio-tools installed
 # The target lists /usr/include/opencv4, which usually does not exist and fails generation.
 get_target_property(oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

@@ -1,7 +1,6 @@
 # The sequence module: the C++ standard library and, for the vectorised batched draws alone
 # (batched_draws.cpp, dispatched at run time to the CPU's instruction set), Google Highway.
 # No header includes Highway, so it stays a private dependency.
-find_package(hwy REQUIRED)
 add_library(samplers STATIC
   batched_draws.cpp
   halton.cpp

@@ -30,8 +30,9 @@ add_library(pmjtrace_render STATIC
   render/lights.cpp
   render/ray_tracer.cpp
   render/renderer.cpp
+  render/scatter.cpp
   render/texture.cpp)
-target_link_libraries(pmjtrace_render PUBLIC pmjtrace_film embree TinyGLTF::TinyGLTF TBB::tbb)
+target_link_libraries(pmjtrace_render PUBLIC pmjtrace_film embree TinyGLTF::TinyGLTF TBB::tbb PRIVATE hwy::hwy)
 
 # The experiments shared by the command line and the tests.
 add_library(pmjtrace_analysis STATIC

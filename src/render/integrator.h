@@ -25,6 +25,7 @@
 #include "render/lights.h"
 #include "render/path_vertex.h"
 #include "render/ray_tracer.h"
+#include "render/scatter.h"
 #include "render/scene.h"
 #include "render/warps.h"
 #include "sampling/dimensions.h"
@@ -109,11 +110,6 @@ class PathBuffers {
     float bsdf_pdf;      // solid-angle density of the direction
     float time;
   };
-  // A vertex that scatters: where it is, its shading normal and its albedo.
-  struct Scattering {
-    PathVertex vertex;
-    glm::vec3 shading_normal, albedo;
-  };
   struct Shadowed {
     uint32_t path;
     glm::vec3 contribution;  // added if the shadow ray reaches the light
@@ -123,7 +119,7 @@ class PathBuffers {
   std::vector<uint32_t> active_, hit_paths_, scattering_paths_, next_;
   std::vector<Ray> rays_;
   std::vector<Hit> hits_;
-  std::vector<Scattering> scattering_;
+  ScatterLanes scattering_;  // the vertices where paths scatter
   std::vector<Point2> choices_, light_points_, bsdf_points_;
   std::vector<Ray> shadow_rays_;
   std::vector<uint8_t> blocked_;
@@ -135,7 +131,6 @@ class PathBuffers {
 template <PathSamples Samples>
 void trace_paths(const SceneView& view, const PathSettings& settings, std::span<const PathStart> starts,
                  Samples& samples, std::span<glm::vec3> radiance, PathBuffers& b) {
-  constexpr float inv_pi = std::numbers::inv_pi_v<float>;
   const size_t n = starts.size();
   b.paths_.resize(n);
   for (size_t k = 0; k < n; ++k)
@@ -166,8 +161,9 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     if (b.profile) b.profile->closest_rays += b.rays_.size();
 
     // Emission where the paths arrive, and the vertices they scatter at.
+    ScatterLanes& lanes = b.scattering_;
     b.scattering_paths_.resize(b.active_.size());
-    b.scattering_.resize(b.active_.size());
+    lanes.resize(b.active_.size());
     size_t scattering = 0;
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const Hit& hit = b.hits_[k];
@@ -200,7 +196,10 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
         if (glm::dot(m, m) > 0) ns = glm::normalize(glm::dot(m, vertex.facing) < 0 ? -m : m);
       }
       b.scattering_paths_[scattering] = b.active_[k];
-      b.scattering_[scattering++] = {vertex, ns, albedo};
+      lanes.p[scattering] = vertex.p, lanes.ng[scattering] = vertex.ng, lanes.facing[scattering] = vertex.facing;
+      lanes.magnitude[scattering] = vertex.magnitude;
+      lanes.shading_normal[scattering] = ns, lanes.albedo[scattering] = albedo;
+      lanes.throughput[scattering++] = path.throughput;
     }
     b.scattering_paths_.resize(scattering);
     clock.lap(&PathProfile::rest);
@@ -218,6 +217,21 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     }
     clock.lap(&PathProfile::sampling);
 
+    // The light samples and BSDF directions, one path at a time; what they give, a vector of
+    // paths at a time.
+    for (size_t k = 0; k < scattering; ++k) {
+      if (samples_lights) {
+        const LightSample light =
+            view.lights.sample(b.choices_[k].x, b.light_points_[k], lanes.p[k], b.paths_[b.scattering_paths_[k]].time);
+        lanes.light_position[k] = light.position, lanes.light_normal[k] = light.normal;
+        lanes.light_radiance[k] = light.radiance, lanes.light_pdf_area[k] = light.pdf_area;
+      }
+      if (samples_bsdf) lanes.local_direction[k] = cosine_hemisphere(b.bsdf_points_[k]);
+      lanes.choices[k] = b.choices_[k];
+    }
+    scatter({samples_lights, settings.strategy == LightStrategy::mis && !last, samples_bsdf,
+             settings.roulette_segments > 0 && segments >= settings.roulette_segments},
+            lanes, scattering);
     b.shadow_rays_.resize(scattering);
     b.shadowed_.resize(scattering);
     b.next_.resize(scattering);
@@ -225,40 +239,16 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     for (size_t k = 0; k < scattering; ++k) {
       const uint32_t id = b.scattering_paths_[k];
       auto& path = b.paths_[id];
-      const auto& [vertex, ns, albedo] = b.scattering_[k];
-      const Point2 choices = b.choices_[k];
-      const glm::vec3 reflectance = albedo * inv_pi;
-      if (samples_lights) {
-        LightSample light = view.lights.sample(choices.x, b.light_points_[k], vertex.p, path.time);
-        glm::vec3 to_light = light.position - vertex.p;
-        float distance2 = glm::dot(to_light, to_light);
-        glm::vec3 wi = to_light / std::sqrt(distance2);
-        float cos_light = -glm::dot(light.normal, wi), cos_surface = glm::dot(ns, wi);
-        if (cos_light > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0) {
-          const ShadowRay shadow = shadow_ray(vertex, wi, light.position);
-          float light_pdf = light.pdf_area * distance2 / cos_light;
-          float weight =
-              settings.strategy == LightStrategy::mis && !last ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
-          b.shadow_rays_[shadowed] = {shadow.origin, shadow.direction, shadow.t_max, path.time};
-          b.shadowed_[shadowed++] = {id, weight * path.throughput * reflectance * cos_surface * light.radiance / light_pdf};
-        }
+      if (samples_lights && lanes.casts_shadow[k]) {
+        b.shadow_rays_[shadowed] = {lanes.shadow_origin[k], lanes.shadow_direction[k], lanes.shadow_t_max[k], path.time};
+        b.shadowed_[shadowed++] = {id, lanes.contribution[k]};
       }
-      if (!samples_bsdf) continue;
-
-      glm::vec3 wi = Frame(ns).to_world(cosine_hemisphere(b.bsdf_points_[k]));
-      float cos_surface = glm::dot(ns, wi);
-      if (glm::dot(wi, vertex.facing) <= 0 || cos_surface <= 0) continue;  // below the true surface
-      path.throughput *= albedo;  // f cos / pdf for a cosine-distributed direction
-      path.bsdf_pdf = cos_surface * inv_pi;
-      if (settings.roulette_segments > 0 && segments >= settings.roulette_segments) {
-        float survive = std::min(1.0f, std::max({path.throughput.x, path.throughput.y, path.throughput.z}));
-        survive = std::max(survive, 0.05f);
-        if (choices.y >= survive) continue;
-        path.throughput /= survive;
-      }
-      path.previous = vertex.p;
-      path.origin = leaving(vertex, wi);
-      path.direction = wi;
+      if (!samples_bsdf || !lanes.goes_on[k]) continue;
+      path.throughput = lanes.next_throughput[k];
+      path.bsdf_pdf = lanes.next_bsdf_pdf[k];
+      path.previous = lanes.p[k];
+      path.origin = lanes.next_origin[k];
+      path.direction = lanes.next_direction[k];
       b.next_[next++] = id;
     }
     b.shadow_rays_.resize(shadowed);

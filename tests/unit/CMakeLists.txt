@@ -9,6 +9,7 @@ add_executable(pmjtrace_unit_tests
   test_pairing.cpp
   test_ray_batches.cpp
   test_reference_files.cpp
+  test_scatter_kernel.cpp
   test_scene_loading.cpp
   test_screen_space.cpp
   test_self_intersection.cpp

@@ -1,0 +1,168 @@
+// Highway compiles this file once per instruction set (foreach_target.h re-includes it) and
+// the code after HWY_ONCE picks the best the CPU runs. Each operation is the one its scalar
+// formula does, in the same order (glm's dot is (x x' + y y') + z z', vector-by-scalar
+// products are per component), and the build does not contract products and sums into fused
+// ones, so that every instruction set gives every bit the same: tests/unit/
+// test_scatter_kernel.cpp compares them with the scalar formulas.
+#include "render/scatter.h"
+
+#include <numbers>
+
+#include "render/ray_tracer.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/scatter.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace pmj {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+struct V3 {
+  V x, y, z;
+};
+
+HWY_INLINE V3 load3(D d, const glm::vec3* p) {
+  V3 v;
+  hn::LoadInterleaved3(d, &p->x, v.x, v.y, v.z);
+  return v;
+}
+HWY_INLINE void store3(D d, const V3& v, glm::vec3* p) { hn::StoreInterleaved3(v.x, v.y, v.z, d, &p->x); }
+
+HWY_INLINE V3 operator+(const V3& a, const V3& b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
+HWY_INLINE V3 operator-(const V3& a, const V3& b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
+HWY_INLINE V3 operator*(const V3& a, const V3& b) { return {hn::Mul(a.x, b.x), hn::Mul(a.y, b.y), hn::Mul(a.z, b.z)}; }
+HWY_INLINE V3 operator*(const V3& a, V s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
+HWY_INLINE V3 operator*(V s, const V3& a) { return {hn::Mul(s, a.x), hn::Mul(s, a.y), hn::Mul(s, a.z)}; }
+HWY_INLINE V3 operator/(const V3& a, V s) { return {hn::Div(a.x, s), hn::Div(a.y, s), hn::Div(a.z, s)}; }
+HWY_INLINE V3 select(M m, const V3& a, const V3& b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+HWY_INLINE V dot(const V3& a, const V3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
+HWY_INLINE V3 negate(const V3& a) { return {hn::Neg(a.x), hn::Neg(a.y), hn::Neg(a.z)}; }
+
+// offset_ray_origin (ray_tracer.h).
+HWY_INLINE V3 offset_origin(D d, const V3& p, const V3& ng, const V3& dir, V magnitude) {
+  const V3 n = select(hn::Lt(dot(ng, dir), hn::Zero(d)), negate(ng), ng);
+  const V push = hn::Add(hn::Mul(magnitude, hn::Set(d, ray_offset_scale)), hn::Set(d, ray_offset_floor));
+  return p + n * push;
+}
+
+// power_heuristic (integrator.h).
+HWY_INLINE V power_heuristic(V a, V b) {
+  const V a2 = hn::Mul(a, a);
+  return hn::Div(a2, hn::Add(a2, hn::Mul(b, b)));
+}
+
+// Frame(n).to_world(v) (warps.h).
+HWY_INLINE V3 to_world(D d, const V3& n, const V3& v) {
+  const V one = hn::Set(d, 1.0f);
+  const V sign = hn::CopySign(one, n.z);
+  const V a = hn::Div(hn::Set(d, -1.0f), hn::Add(sign, n.z)), b = hn::Mul(hn::Mul(n.x, n.y), a);
+  const V3 s{hn::Add(one, hn::Mul(hn::Mul(hn::Mul(sign, n.x), n.x), a)), hn::Mul(sign, b), hn::Neg(hn::Mul(sign, n.x))};
+  const V3 t{b, hn::Add(sign, hn::Mul(hn::Mul(n.y, n.y), a)), hn::Neg(n.y)};
+  return (v.x * s + v.y * t) + v.z * n;
+}
+
+// std::max({a, b, c}) and std::min / std::max of two, as the standard library defines them.
+HWY_INLINE V largest(V a, V b, V c) {
+  const V ab = hn::IfThenElse(hn::Lt(a, b), b, a);
+  return hn::IfThenElse(hn::Lt(ab, c), c, ab);
+}
+
+void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  const V zero = hn::Zero(d), inv_pi = hn::Set(d, std::numbers::inv_pi_v<float>);
+  for (size_t k = 0; k < n; k += lanes) {
+    const V3 p = load3(d, &l.p[k]), ng = load3(d, &l.ng[k]), facing = load3(d, &l.facing[k]);
+    const V3 ns = load3(d, &l.shading_normal[k]), albedo = load3(d, &l.albedo[k]);
+    const V3 throughput = load3(d, &l.throughput[k]);
+    const V magnitude = hn::LoadU(d, &l.magnitude[k]);
+    const V3 reflectance = albedo * inv_pi;
+
+    if (settings.samples_lights) {
+      const V3 light_p = load3(d, &l.light_position[k]), light_n = load3(d, &l.light_normal[k]);
+      const V3 to_light = light_p - p;
+      const V distance2 = dot(to_light, to_light);
+      const V3 wi = to_light / hn::Sqrt(distance2);
+      const V cos_light = hn::Neg(dot(light_n, wi)), cos_surface = dot(ns, wi);
+      const M casts = hn::And(hn::And(hn::Gt(cos_light, zero), hn::Gt(cos_surface, zero)), hn::Gt(dot(wi, facing), zero));
+      // shadow_ray (path_vertex.h).
+      const V3 origin = offset_origin(d, p, ng, wi, magnitude);
+      const V3 shadow = light_p - origin;
+      const V length = hn::Sqrt(dot(shadow, shadow));
+      store3(d, origin, &l.shadow_origin[k]);
+      store3(d, shadow / length, &l.shadow_direction[k]);
+      hn::StoreU(hn::Mul(length, hn::Set(d, 1.0f - shadow_ray_shortening)), d, &l.shadow_t_max[k]);
+      const V light_pdf = hn::Div(hn::Mul(hn::LoadU(d, &l.light_pdf_area[k]), distance2), cos_light);
+      const V weight = settings.mis_weights ? power_heuristic(light_pdf, hn::Mul(cos_surface, inv_pi)) : hn::Set(d, 1.0f);
+      const V3 contribution =
+          ((((weight * throughput) * reflectance) * cos_surface) * load3(d, &l.light_radiance[k])) / light_pdf;
+      store3(d, contribution, &l.contribution[k]);
+      hn::StoreU(hn::BitCast(hn::RebindToSigned<D>(), hn::VecFromMask(d, casts)), hn::RebindToSigned<D>(),
+                 &l.casts_shadow[k]);
+    }
+    if (!settings.samples_bsdf) continue;
+
+    const V3 wi = to_world(d, ns, load3(d, &l.local_direction[k]));
+    const V cos_surface = dot(ns, wi);
+    M goes_on = hn::And(hn::Not(hn::Le(dot(wi, facing), zero)), hn::Not(hn::Le(cos_surface, zero)));
+    V3 next_throughput = throughput * albedo;
+    if (settings.roulette) {
+      V survive = largest(next_throughput.x, next_throughput.y, next_throughput.z);
+      const V one = hn::Set(d, 1.0f), floor = hn::Set(d, 0.05f);
+      survive = hn::IfThenElse(hn::Lt(survive, one), survive, one);
+      survive = hn::IfThenElse(hn::Lt(survive, floor), floor, survive);
+      V choice_x, choice_y;
+      hn::LoadInterleaved2(d, &l.choices[k].x, choice_x, choice_y);
+      goes_on = hn::And(goes_on, hn::Not(hn::Ge(choice_y, survive)));
+      next_throughput = next_throughput / survive;
+    }
+    store3(d, next_throughput, &l.next_throughput[k]);
+    hn::StoreU(hn::Mul(cos_surface, inv_pi), d, &l.next_bsdf_pdf[k]);
+    store3(d, offset_origin(d, p, ng, wi, magnitude), &l.next_origin[k]);
+    store3(d, wi, &l.next_direction[k]);
+    hn::StoreU(hn::BitCast(hn::RebindToSigned<D>(), hn::VecFromMask(d, goes_on)), hn::RebindToSigned<D>(),
+               &l.goes_on[k]);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace pmj
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace pmj {
+
+HWY_EXPORT(ScatterKernel);
+
+// The most float lanes any x86 target has (AVX-512's 16; HWY_MAX_BYTES here is the last
+// target's): arrays are padded to a multiple, so that the last vector reads and writes inside
+// them.
+constexpr size_t padding = 64 / sizeof(float);
+
+void ScatterLanes::resize(size_t n) {
+  const size_t padded = (n + padding - 1) / padding * padding;
+  for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &light_position, &light_normal,
+                  &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,
+                  &next_direction, &next_throughput})
+    v->resize(padded);
+  for (auto* v : {&magnitude, &light_pdf_area, &shadow_t_max, &next_bsdf_pdf}) v->resize(padded);
+  choices.resize(padded);
+  casts_shadow.resize(padded);
+  goes_on.resize(padded);
+}
+
+void scatter(const ScatterSettings& settings, ScatterLanes& lanes, size_t n) {
+  HWY_DYNAMIC_DISPATCH(ScatterKernel)(settings, lanes, n);
+}
+
+}  // namespace pmj
+#endif  // HWY_ONCE

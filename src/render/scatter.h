@@ -1,0 +1,55 @@
+// What happens at the vertices where paths scatter, a vector of paths at a time: the light
+// sample's contribution and its shadow ray, then the cosine-distributed BSDF direction, the
+// throughput, Russian roulette and the ray the path leaves by. Written with Google Highway in
+// scatter.cpp and dispatched at run time to the CPU's instruction set; every lane computes,
+// operation for operation, what the scalar formulas it stands for give (integrator.h's, with
+// path_vertex.h's offsets, warps.h's frame), so the width of the vectors changes no bit.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "samplers/point.h"
+
+namespace pmj {
+
+// One entry per scattering vertex, field by field: the arrays the kernel reads a vector at a
+// time. The caller sizes every array to the vertex count.
+struct ScatterLanes {
+  // The vertex.
+  std::vector<glm::vec3> p, ng, facing, shading_normal, albedo, throughput;
+  std::vector<float> magnitude;
+  // Its light sample (when lights are sampled).
+  std::vector<glm::vec3> light_position, light_normal, light_radiance;
+  std::vector<float> light_pdf_area;
+  // Its BSDF direction about +z (cosine_hemisphere of the bsdf dimension's point), and the
+  // choices point, whose y decides roulette.
+  std::vector<glm::vec3> local_direction;
+  std::vector<Point2> choices;
+
+  // What becomes of it: a shadow ray and what it adds if unblocked (cast[k] != 0), ...
+  std::vector<glm::vec3> shadow_origin, shadow_direction, contribution;
+  std::vector<float> shadow_t_max;
+  std::vector<int32_t> casts_shadow;
+  // ... and the path's next ray, throughput and direction density (goes_on[k] != 0).
+  std::vector<glm::vec3> next_origin, next_direction, next_throughput;
+  std::vector<float> next_bsdf_pdf;
+  std::vector<int32_t> goes_on;
+
+  void resize(size_t n);
+};
+
+struct ScatterSettings {
+  bool samples_lights;  // a light sample per vertex, in the light_* fields
+  bool mis_weights;     // weigh it by the power heuristic (else it takes the full weight)
+  bool samples_bsdf;    // sample a direction to go on in
+  bool roulette;        // and let Russian roulette decide
+};
+
+// Fills the outputs of lanes[0, n). It runs on the instruction set the batched draws do:
+// batched::use_target (samplers/batched_draws.h) pins both.
+void scatter(const ScatterSettings& settings, ScatterLanes& lanes, size_t n);
+
+}  // namespace pmj

@@ -1,0 +1,155 @@
+// The vectorised scatter kernel gives, on every instruction set this CPU runs, exactly what
+// the scalar formulas it stands for give: the light sample's contribution and shadow ray
+// (path_vertex.h's shadow_ray), the cosine-distributed direction in the shading frame
+// (warps.h), roulette and the offset origin.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "render/integrator.h"
+#include "render/scatter.h"
+#include "samplers/batched_draws.h"
+#include "samplers/bits.h"
+#include "samplers/hash.h"
+
+namespace pmj {
+namespace {
+
+float uniform(SplitMix64& rng) { return to_unit_float(rng.next_u32()); }
+glm::vec3 in_cube(SplitMix64& rng, float side) {
+  return side * glm::vec3(uniform(rng) - 0.5f, uniform(rng) - 0.5f, uniform(rng) - 0.5f);
+}
+glm::vec3 unit(SplitMix64& rng) {
+  glm::vec3 v;
+  do v = in_cube(rng, 2.0f);
+  while (glm::dot(v, v) < 1e-4f || glm::dot(v, v) > 1);
+  return glm::normalize(v);
+}
+
+struct Expected {
+  bool casts;
+  ShadowRay shadow;
+  glm::vec3 contribution;
+  bool goes_on;
+  glm::vec3 origin, direction, throughput;
+  float bsdf_pdf;
+};
+
+// The scalar formulas, as the integrator wrote them one path at a time.
+Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t k) {
+  constexpr float inv_pi = std::numbers::inv_pi_v<float>;
+  const PathVertex vertex{{}, l.p[k], l.ng[k], l.facing[k], 0.0f, l.magnitude[k]};
+  const glm::vec3 ns = l.shading_normal[k], reflectance = l.albedo[k] * inv_pi;
+  Expected e{};
+  if (s.samples_lights) {
+    glm::vec3 to_light = l.light_position[k] - vertex.p;
+    float distance2 = glm::dot(to_light, to_light);
+    glm::vec3 wi = to_light / std::sqrt(distance2);
+    float cos_light = -glm::dot(l.light_normal[k], wi), cos_surface = glm::dot(ns, wi);
+    e.casts = cos_light > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0;
+    if (e.casts) {
+      e.shadow = shadow_ray(vertex, wi, l.light_position[k]);
+      float light_pdf = l.light_pdf_area[k] * distance2 / cos_light;
+      float weight = s.mis_weights ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
+      e.contribution = weight * l.throughput[k] * reflectance * cos_surface * l.light_radiance[k] / light_pdf;
+    }
+  }
+  if (!s.samples_bsdf) return e;
+  glm::vec3 wi = Frame(ns).to_world(l.local_direction[k]);
+  float cos_surface = glm::dot(ns, wi);
+  if (glm::dot(wi, vertex.facing) <= 0 || cos_surface <= 0) return e;
+  glm::vec3 throughput = l.throughput[k] * l.albedo[k];
+  if (s.roulette) {
+    float survive = std::min(1.0f, std::max({throughput.x, throughput.y, throughput.z}));
+    survive = std::max(survive, 0.05f);
+    if (l.choices[k].y >= survive) return e;
+    throughput /= survive;
+  }
+  e.goes_on = true;
+  e.origin = leaving(vertex, wi), e.direction = wi, e.throughput = throughput, e.bsdf_pdf = cos_surface * inv_pi;
+  return e;
+}
+
+// Vertices at all scales, facing every way, lights on either side, throughputs that
+// roulette keeps and that it ends.
+ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
+  ScatterLanes l;
+  l.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const float scale = std::pow(10.0f, float(rng.below(7)) - 3.0f);
+    l.p[k] = in_cube(rng, scale);
+    l.ng[k] = unit(rng);
+    l.facing[k] = rng.below(2) ? l.ng[k] : -l.ng[k];
+    l.shading_normal[k] = glm::normalize(l.facing[k] + 0.9f * unit(rng));  // often far from the true normal
+    l.magnitude[k] = scale;
+    l.albedo[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng));
+    l.throughput[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 2.0f;
+    l.light_position[k] = l.p[k] + in_cube(rng, 4 * scale);
+    l.light_normal[k] = unit(rng);
+    l.light_radiance[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 10.0f;
+    l.light_pdf_area[k] = uniform(rng) + 0.01f;
+    l.local_direction[k] = cosine_hemisphere({uniform(rng), uniform(rng)});
+    l.choices[k] = {uniform(rng), uniform(rng)};
+  }
+  return l;
+}
+
+void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
+  EXPECT_EQ(a.x, b.x) << what;
+  EXPECT_EQ(a.y, b.y) << what;
+  EXPECT_EQ(a.z, b.z) << what;
+}
+
+TEST(ScatterKernel, MatchesTheScalarFormulasOnEveryInstructionSet) {
+  const std::vector<int64_t> targets = batched::targets();
+  ASSERT_GE(targets.size(), 2u);  // a vector target and the one-lane fallback at least
+  for (int64_t target : targets) {
+    batched::use_target(target);
+    for (const ScatterSettings s : {ScatterSettings{true, true, true, true}, ScatterSettings{true, false, false, false},
+                                    ScatterSettings{false, false, true, false}}) {
+      SplitMix64 rng(uint64_t(target) * 7 + 1);
+      const size_t n = 301;  // not a multiple of any vector width
+      ScatterLanes l = random_lanes(rng, n);
+      scatter(s, l, n);
+      size_t casts = 0, goes_on = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const std::string what = std::string(batched::target_name(target)) + ", vertex " + std::to_string(k);
+        const Expected e = scalar_scatter(s, l, k);
+        if (s.samples_lights) {
+          ASSERT_EQ(bool(l.casts_shadow[k]), e.casts) << what;
+          if (e.casts) {
+            ++casts;
+            expect_bits(l.shadow_origin[k], e.shadow.origin, what);
+            expect_bits(l.shadow_direction[k], e.shadow.direction, what);
+            EXPECT_EQ(l.shadow_t_max[k], e.shadow.t_max) << what;
+            expect_bits(l.contribution[k], e.contribution, what);
+          }
+        }
+        if (s.samples_bsdf) {
+          ASSERT_EQ(bool(l.goes_on[k]), e.goes_on) << what;
+          if (e.goes_on) {
+            ++goes_on;
+            expect_bits(l.next_origin[k], e.origin, what);
+            expect_bits(l.next_direction[k], e.direction, what);
+            expect_bits(l.next_throughput[k], e.throughput, what);
+            EXPECT_EQ(l.next_bsdf_pdf[k], e.bsdf_pdf) << what;
+          }
+        }
+      }
+      // Both outcomes occur, or the comparison proves little.
+      if (s.samples_lights) {
+        EXPECT_TRUE(casts > n / 10 && casts < n) << casts;
+      }
+      if (s.samples_bsdf) {
+        EXPECT_TRUE(goes_on > n / 10 && goes_on < n) << goes_on;
+      }
+    }
+  }
+  batched::use_target(0);
+}
+
+}  // namespace
+}  // namespace pmj
