@@ -30,6 +30,7 @@ constexpr int max_logged_non_finite = 8;
 // samples whatever the thread count.
 constexpr int tile_size = 16;
 constexpr size_t batch_capacity = 4096;
+constexpr size_t min_batched_run = 8;
 
 struct SampleRequest {
   int x, y;
@@ -51,6 +52,14 @@ class BatchSamples {
       const SampleRequest& r = requests_[paths[first]];
       for (end = first; end < paths.size() && requests_[paths[end]].x == r.x && requests_[paths[end]].y == r.y; ++end)
         indices_[end] = requests_[paths[end]].index;
+      // A run shorter than a vector costs more batched than drawn one index at a time.
+      if (end - first < min_batched_run) {
+        for (size_t k = first; k < end; ++k) {
+          sampler_.start(indices_[k]);
+          out[k] = sampler_.get(dimension, bounce);
+        }
+        continue;
+      }
       sampler_.get(dimension, bounce, std::span(indices_).subspan(first, end - first), out.subspan(first, end - first));
     }
   }
