@@ -122,11 +122,6 @@ size_t Lights::choose(float choice, float& u) const {
   return k;
 }
 
-Lights::Triangle Lights::triangle(size_t k) const {
-  const Emitter& e = triangles_[k];
-  return {e.shape.p0, e.shape.edge1, e.shape.edge2, e.shape.normal, probability_[k] / e.shape.area, e.mesh};
-}
-
 LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
   const size_t k = choose(choice, u.x);
   const Emitter& e = triangles_[k];

@@ -36,20 +36,11 @@ class Lights {
   // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
   float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
 
-  // What sample() builds on, for samplers of their own (the vectorised benchmark): choose()
-  // picks an emitter as sample() does and rescales u over its share, which leaves u uniform
+ private:
+  // Picks an emitter as sample() does and rescales u over its share, which leaves u uniform
   // again.
   size_t choose(float choice, float& u) const;
-  // Emitter k at shutter open: a corner, the edges from it and the unit normal, and the
-  // density by area of choosing it and then a point uniform on it.
-  struct Triangle {
-    glm::vec3 p0, edge1, edge2, normal;
-    float area_density;
-    uint32_t mesh;
-  };
-  Triangle triangle(size_t k) const;
 
- private:
   // A triangle as a corner and the edges from it, with what sampling asks of it every time:
   // its unit normal and area, and the sphere about its corners' centroid that holds it.
   struct Shape {

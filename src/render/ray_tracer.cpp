@@ -71,7 +71,7 @@ std::optional<Intersection> parse_intersection(std::string_view name) {
   return std::nullopt;
 }
 
-RayTracer::RayTracer(const Scene& scene, Intersection intersection) : intersection_(intersection) {
+RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) embree_failed(nullptr, "creating a device");
   if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) packet_width_ = 16;

@@ -57,16 +57,6 @@ class RayTracer {
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Lanes per packet: 16 with AVX-512, 8 with AVX2, 4 otherwise (Embree's native widths).
   int packet_width() const { return packet_width_; }
-  Intersection intersection() const { return intersection_; }
-  // For benchmarks that measure Embree's packet API on the same scene.
-  RTCScene embree_scene() const { return scene_; }
-  // The context such calls take: rays of unrelated directions.
-  static RTCIntersectContext incoherent_context() {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    return context;
-  }
 
  private:
   template <int N>
@@ -76,7 +66,6 @@ class RayTracer {
 
   RTCDevice device_;
   RTCScene scene_;
-  Intersection intersection_;
   int packet_width_ = 4;
 };
 
