@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev libcli11-dev
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libtinygltf-dev libglm-dev libhwy-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-distributed
   clang libclang-rt-dev llvm
 )
 

@@ -16,7 +16,9 @@ target_link_libraries(pmjtrace_sampling PUBLIC samplers)
 add_library(pmjtrace_film STATIC
   film/atomic_file.cpp
   film/exr_file.cpp
+  film/merge.cpp
   film/metadata.cpp
+  film/sample_ranges.cpp
   film/pixel_estimates.cpp
   film/png_preview.cpp)
 target_link_libraries(pmjtrace_film PUBLIC pmjtrace_sampling OpenEXR::OpenEXR glm::glm OpenImageIO::OpenImageIO)
@@ -56,6 +58,7 @@ add_library(pmjtrace_cli STATIC
   cli/bench_render.cpp
   cli/compare.cpp
   cli/integrate.cpp
+  cli/merge.cpp
   cli/options.cpp
   cli/points.cpp
   cli/reference.cpp

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   pmj::add_render_command(app);
   pmj::add_compare_command(app);
   pmj::add_reference_commands(app);
+  pmj::add_merge_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

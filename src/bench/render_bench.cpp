@@ -177,7 +177,7 @@ glm::dvec3 film_mean(const Film& film) {
   glm::dvec3 sum(0.0);
   uint64_t count = 0;
   for (const PixelSums& p : film.pixels) {
-    sum += p.sum[0] + p.sum[1];
+    sum += p.total();
     count += p.samples();
   }
   return count ? sum / double(count) : sum;

@@ -12,5 +12,6 @@ void add_bench_render_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_reference_commands(CLI::App& app);  // reference, check
+void add_merge_command(CLI::App& app);
 
 }  // namespace pmj

@@ -56,9 +56,11 @@ struct RenderOptions {
   std::string adaptive_rule = "relative";
   std::string png_spp;
   bool even_odd_classes = false;
+  std::optional<SampleRange> range;  // --sample-range; the whole of [0, --spp) without it
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false, gave_pairing = false,
-       gave_screen_space = false, gave_adaptive_rule = false, gave_intersection = false;
+       gave_screen_space = false, gave_adaptive_rule = false, gave_intersection = false, gave_max_depth = false,
+       gave_roulette_depth = false, gave_strategy = false, gave_camera = false, gave_shutter = false;
 };
 
 std::atomic<bool> interrupted{false};
@@ -92,14 +94,18 @@ LightStrategy parse_strategy(const std::string& s) {
   return LightStrategy::bsdf_only;
 }
 
-struct Resumed {
-  Film film;
-  double seconds;  // render time so far
-};
+// Shutter times as --shutter takes them, so that they read back as the same floats.
+std::string shutter_text(double open, double close) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g,%.9g", open, close);
+  return text;
+}
+
+const char* class_split_name(bool even_odd) { return even_odd ? "even-odd" : "sequence"; }
 
 // The film of a resumed render, with the options it was made with taken over (and those the
 // user gave checked against them).
-Resumed resume_film(RenderOptions& o) {
+RenderFile resume_film(RenderOptions& o) {
   RenderFile file = read_exr_state(o.resume);
   const RenderMetadata& stored = file.metadata;
   auto adopt = [&](std::string& option, bool given, const char* name, std::string_view value) {
@@ -123,17 +129,38 @@ Resumed resume_film(RenderOptions& o) {
     throw std::runtime_error(o.resume + ": the attribute 'pmjtrace.intersection' holds '" + stored.intersection +
                              "', which pmjtrace does not know");
   adopt(o.intersection, o.gave_intersection, "intersection", stored.intersection);
-  if (stored.scene != o.scene)
-    std::fprintf(stderr, "pmjtrace: warning: %s was rendered from %s, not %s\n", o.resume.c_str(), stored.scene.c_str(),
-                 o.scene.c_str());
+  auto adopt_count = [&](int& option, bool given, const char* name, int value) {
+    std::string text = std::to_string(option);
+    adopt(text, given, name, std::to_string(value));
+    option = value;
+  };
+  adopt_count(o.max_depth, o.gave_max_depth, "max-depth", stored.max_depth);
+  adopt_count(o.roulette_depth, o.gave_roulette_depth, "roulette-depth", stored.roulette_depth);
+  adopt(o.strategy, o.gave_strategy, "strategy", stored.strategy);
+  adopt(o.camera, o.gave_camera, "camera", stored.camera);
+  std::string classes = class_split_name(o.even_odd_classes);
+  adopt(classes, o.even_odd_classes, "even-odd-classes: classes", stored.classes);
+  o.even_odd_classes = stored.classes == class_split_name(true);
+  // The scene's shutter, or the one given then; one given now is checked once the scene loads.
+  if (!o.gave_shutter) o.shutter = shutter_text(stored.shutter_open, stored.shutter_close);
   if (!o.gave_output) o.output = o.resume;
   // Adaptive sampling leaves pixels at different counts; a uniform render must not.
-  if (o.adaptive == 0)
+  if (o.adaptive == 0) {
+    const uint32_t next = file.film.pixels.front().next;
     for (const auto& p : file.film.pixels)
-      if (p.next != file.film.pixels.front().next)
+      if (p.next != next)
         throw std::runtime_error(o.resume + ": cannot resume: pixels hold different sample counts (an adaptive "
                                  "render: resume it with --adaptive)");
-  return {std::move(file.film), stored.render_seconds};
+    if (stored.ranges.empty() || stored.ranges.back().end() != next)
+      throw std::runtime_error(o.resume + ": cannot resume: its pmjtrace.sampleRanges '" +
+                               format_sample_ranges(stored.ranges) + "' do not end at its next sample, " +
+                               std::to_string(next));
+  }
+  if (o.adaptive == 0 && o.range && (stored.ranges.empty() || stored.ranges.back().start != o.range->start))
+    throw std::runtime_error("--sample-range " + format_sample_ranges({*o.range}) + " does not continue " + o.resume +
+                             ", which holds " + format_sample_ranges(stored.ranges) +
+                             " (give the start of its last range, or --spp for the index to render up to)");
+  return file;
 }
 
 Scene load_scene(const RenderOptions& o) {
@@ -178,26 +205,43 @@ void debug_sample(const RenderOptions& o, const SceneView& view, const Sequence&
   std::printf("pixel (%d, %d) sample %u: %.9g %.9g %.9g\n", x, y, index, l.x, l.y, l.z);
 }
 
-// Passes until o.spp (or, adaptively, until every pixel converges), writing the EXR (and
-// PNGs) after each pass, or after a later one when passes are short, and after the last;
-// the film may hold samples already.
+// What a render starts from: an empty film, or a resumed one with its time and ranges.
+struct Start {
+  Film film;
+  double seconds = 0;
+  SampleRanges ranges;  // held before this run
+};
+
+// Passes until the sample index `end` (--spp, or the end of --sample-range; adaptively,
+// until every pixel converges), writing the EXR (and PNGs) after each pass, or after a later
+// one when passes are short, and after the last; the film may hold samples already.
 void render_progressively(const RenderOptions& o, const SceneView& view, const Sequence& sequence,
-                          const PathSettings& settings, Film& film, double seconds_before) {
+                          const PathSettings& settings, Start& start_state) {
+  Film& film = start_state.film;
   const bool adaptive = o.adaptive > 0;
   const AdaptiveRule rule = *parse_adaptive_rule(o.adaptive_rule);
   const AdaptiveSettings adaptive_settings{o.adaptive, o.min_spp, o.max_spp ? o.max_spp : o.spp,
                                            o.adaptive_pool.value_or(default_pool_radius(rule)), rule};
-  const uint32_t target = adaptive ? adaptive_settings.max_spp : o.spp;
   auto most_samples = [&] {
     uint32_t n = 0;
     for (const auto& p : film.pixels) n = std::max(n, p.next);
     return n;
   };
-  if (!adaptive && most_samples() >= o.spp) {
-    std::fprintf(stderr, "pmjtrace: %s already holds %u spp; nothing to do (raise --spp)\n", o.resume.c_str(),
-                 most_samples());
+  // A uniform render's progress counts from the start of its range: [first, end).
+  const uint32_t first = most_samples();
+  const uint32_t base = o.range ? o.range->start : 0;
+  const uint32_t end = adaptive ? adaptive_settings.max_spp : o.range ? uint32_t(o.range->end()) : o.spp;
+  if (!adaptive && first >= end) {
+    std::fprintf(stderr, "pmjtrace: %s already holds samples %s; nothing to do (raise %s)\n", o.resume.c_str(),
+                 format_sample_ranges(start_state.ranges).c_str(), o.range ? "the --sample-range count" : "--spp");
     return;
   }
+  const double seconds_before = start_state.seconds;
+  auto held_ranges = [&] {
+    SampleRanges ranges = start_state.ranges;
+    if (const uint32_t now = most_samples(); now > first) ranges.push_back({first, now - first});
+    return *disjoint_union(ranges);  // the new range starts where the held ones end
+  };
   std::signal(SIGINT, on_interrupt);
   const bool terminal = isatty(fileno(stderr));
   const double pixels = double(film.width) * film.height;
@@ -211,14 +255,26 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
     RenderMetadata meta{.sequence = o.sequence,
                         .seed = o.seed,
                         .scene = o.scene,
+                        .scene_hash = view.scene.content_hash,
+                        .camera = o.camera,
                         .layout = sample_layout(o),
                         .spp = double(most_samples()),
                         .render_seconds = seconds_before + seconds,
                         .shutter_open = view.scene.shutter_open,
                         .shutter_close = view.scene.shutter_close,
                         .intersection = o.intersection,
+                        .max_depth = o.max_depth,
+                        .roulette_depth = o.roulette_depth,
+                        .strategy = o.strategy,
+                        .classes = class_split_name(o.even_odd_classes),
+                        .ranges = {},
                         .adaptive = std::nullopt};
-    if (adaptive) meta.adaptive = RenderMetadata::Adaptive{o.adaptive, o.adaptive_rule, double(film.samples()) / pixels};
+    if (adaptive) {
+      meta.adaptive = RenderMetadata::Adaptive{o.adaptive, o.adaptive_rule, double(film.samples()) / pixels};
+    } else {
+      meta.ranges = held_ranges();
+      meta.spp = double(samples_in(meta.ranges));
+    }
     write_exr(o.output, film, meta, errors);
     if (!o.png.empty()) write_png_preview(o.png, film, o.exposure);
     if (!o.png_spp.empty()) write_spp_heat_map(o.png_spp, film);
@@ -236,45 +292,60 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
                   double(errors.size());
     } else {
       const uint32_t done = most_samples();
-      if (done >= o.spp) break;
-      uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done);
-      stats = render_pass(view, sequence, settings, film, std::min(count, o.spp - done), sample_layout(o),
+      if (done >= end) break;
+      uint32_t count = o.pass_spp ? o.pass_spp : std::max<uint32_t>(1, done - base);
+      stats = render_pass(view, sequence, settings, film, std::min(count, end - done), sample_layout(o),
                           o.even_odd_classes ? ClassSplit::even_odd : ClassSplit::sequence);
     }
     samples += stats.samples;
     non_finite += stats.non_finite;
     for (const auto& b : stats.first_non_finite)
-      std::fprintf(stderr, "pmjtrace: warning: non-finite radiance at pixel (%d, %d) sample %u "
+      std::fprintf(stderr, "pmjtrace: warning: non-finite or out-of-range radiance at pixel (%d, %d) sample %u "
                    "(replay with --debug-sample %d,%d,%u)\n", b.x, b.y, b.index, b.x, b.y, b.index);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const uint32_t done = most_samples();
+    const uint32_t done = most_samples() - (adaptive ? 0 : base);
     unsaved = true;
     // Short passes (adaptive ones) would spend most of their time compressing the EXR: save
     // once the time since the last save is ten times what that save took, and always at the end.
     if (seconds - saved_at >= 10 * save_seconds) save(seconds);
     double rate = double(samples) / seconds;
-    report_progress(terminal, pass + 1, done, target, rate, (target - done) * pixels / rate, converged);
+    const uint32_t total = end - (adaptive ? 0 : base);
+    report_progress(terminal, pass + 1, done, total, rate, (total - done) * pixels / rate, converged);
     if (o.time_limit > 0 && seconds >= o.time_limit) break;
   }
   if (unsaved) save(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (terminal) std::fprintf(stderr, "\n");
   if (non_finite)
-    std::fprintf(stderr, "pmjtrace: warning: %llu non-finite samples were not accumulated\n",
+    std::fprintf(stderr, "pmjtrace: warning: %llu non-finite or out-of-range (2^31 and beyond) samples were not accumulated\n",
                  (unsigned long long)non_finite);
   if (interrupted) {
-    std::fprintf(stderr, "pmjtrace: interrupted; %s holds %u spp\n", o.output.c_str(), most_samples());
+    if (adaptive)
+      std::fprintf(stderr, "pmjtrace: interrupted; %s holds at most %u spp\n", o.output.c_str(), most_samples());
+    else
+      std::fprintf(stderr, "pmjtrace: interrupted; %s holds samples %s\n", o.output.c_str(),
+                   format_sample_ranges(held_ranges()).c_str());
     throw ExitStatus{130};
   }
 }
 
 void run_render(RenderOptions o) {
-  std::optional<Resumed> resumed;
+  std::optional<RenderFile> resumed;
   if (!o.resume.empty()) resumed.emplace(resume_film(o));
   // The options that can be checked before the scene loads are.
   auto [width, height] = parse_resolution(o.resolution);
   for (const std::string& output : {o.output, o.png, o.png_spp})
     if (!output.empty()) check_output_path(output);
   Scene scene = load_scene(o);
+  if (resumed) {
+    const RenderMetadata& stored = resumed->metadata;
+    if (stored.scene_hash != scene.content_hash)
+      throw std::runtime_error(o.scene + ": its files differ from those " + o.resume +
+                               " was rendered from (pmjtrace.sceneHash " + stored.scene_hash + ", now " +
+                               scene.content_hash + ")");
+    if (scene.shutter_open != stored.shutter_open || scene.shutter_close != stored.shutter_close)
+      throw std::runtime_error("--shutter " + o.shutter + " differs from the " +
+                               shutter_text(stored.shutter_open, stored.shutter_close) + " stored in " + o.resume);
+  }
   if (!o.gave_resolution && !resumed && scene.camera.aspect > 0) {
     height = 512;
     width = std::clamp(int(std::lround(512 * scene.camera.aspect)), 1, 16384);
@@ -298,8 +369,11 @@ void run_render(RenderOptions o) {
   Lights lights(scene);
   SceneView view{scene, tracer, lights};
   if (!o.debug_sample.empty()) return debug_sample(o, view, sequence, settings, width, height);
-  Film film = resumed ? std::move(resumed->film) : Film(width, height);
-  render_progressively(o, view, sequence, settings, film, resumed ? resumed->seconds : 0);
+  Start start = resumed ? Start{std::move(resumed->film), resumed->metadata.render_seconds, resumed->metadata.ranges}
+                        : Start{Film(width, height), 0, {}};
+  if (!resumed && o.range)
+    for (PixelSums& p : start.film.pixels) p.next = o.range->start;
+  render_progressively(o, view, sequence, settings, start);
 }
 
 }  // namespace
@@ -358,10 +432,21 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--even-odd-classes", o->even_odd_classes,
                 "Split the A and B layers by index parity instead of the sequence's class rule (to compare the "
                 "two as error estimates; not with --adaptive)");
+  auto* range = cmd->add_option_function<std::string>(
+      "--sample-range",
+      [o](const std::string& text) {
+        const auto ranges = parse_sample_ranges(text);
+        if (!ranges || ranges->size() != 1)
+          throw CLI::ValidationError("--sample-range", "expected START:COUNT (COUNT >= 1, START + COUNT <= 2^32), got '" +
+                                                           text + "'");
+        o->range = ranges->front();
+      },
+      "Render only sample indices [START, START+COUNT) of every pixel, as START:COUNT, for "
+      "`pmjtrace merge` to add to renders of other ranges (uniform sampling; instead of --spp)");
   cmd->add_option("--resume", o->resume,
                   "Continue the render stored in this EXR (its sequence, seed and size; written back "
                   "to it unless -o is given)");
-  cmd->callback([o, cmd] {
+  cmd->callback([o, cmd, range] {
     RenderOptions options = *o;
     options.gave_sequence = cmd->count("--sequence") > 0;
     options.gave_seed = cmd->count("--seed") > 0;
@@ -371,6 +456,16 @@ void add_render_command(CLI::App& app) {
     options.gave_screen_space = cmd->count("--screen-space") > 0;
     options.gave_adaptive_rule = cmd->count("--adaptive-rule") > 0;
     options.gave_intersection = cmd->count("--intersection") > 0;
+    options.gave_max_depth = cmd->count("--max-depth") > 0;
+    options.gave_roulette_depth = cmd->count("--roulette-depth") > 0;
+    options.gave_strategy = cmd->count("--strategy") > 0;
+    options.gave_camera = cmd->count("--camera") > 0;
+    options.gave_shutter = cmd->count("--shutter") > 0;
+    if (range->count() && cmd->count("--spp"))
+      throw std::runtime_error("--sample-range gives the samples to render: it cannot be combined with --spp");
+    if (range->count() && options.adaptive > 0)
+      throw std::runtime_error("--sample-range cannot be combined with --adaptive: an adaptive render's pixels "
+                               "hold different counts, which no fixed range describes");
     const bool adaptive_options = cmd->count("--min-spp") || cmd->count("--max-spp") || cmd->count("--adaptive-pool") ||
                                   cmd->count("--adaptive-rule");
     if (options.even_odd_classes && options.adaptive > 0)

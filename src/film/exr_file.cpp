@@ -36,6 +36,9 @@ struct Planes {
   }
 };
 
+// An exact sum's four words, least significant first.
+const char* const word_names[4] = {"w0", "w1", "w2", "w3"};
+
 Planes layout(size_t n) {
   Planes p;
   for (const char* c : colour_names) p.add(c, Imf::FLOAT, n);
@@ -43,18 +46,26 @@ Planes layout(size_t n) {
     for (const char* c : colour_names) p.add(std::string(k) + "." + c, Imf::FLOAT, n);
   p.add("spp", Imf::UINT, n);
   for (const char* k : class_names) {
-    for (const char* c : colour_names) {
-      p.add(std::string("state.") + k + "." + c + ".hi", Imf::UINT, n);
-      p.add(std::string("state.") + k + "." + c + ".lo", Imf::UINT, n);
-    }
+    for (const char* c : colour_names)
+      for (const char* w : word_names) p.add(std::string("state.") + k + "." + c + "." + w, Imf::UINT, n);
     p.add(std::string("state.") + k + ".count", Imf::UINT, n);
   }
-  for (const char* c : colour_names) {
-    p.add(std::string("state.squares.") + c + ".hi", Imf::UINT, n);
-    p.add(std::string("state.squares.") + c + ".lo", Imf::UINT, n);
-  }
+  for (const char* c : colour_names)
+    for (const char* w : word_names) p.add(std::string("state.squares.") + c + "." + w, Imf::UINT, n);
   p.add("state.next", Imf::UINT, n);
   return p;
+}
+
+template <int F>
+void put_words(const ExactSum<F>& sum, Planes& planes, size_t& k, size_t i) {
+  for (uint32_t word : sum.words()) planes.data[k++][i] = word;
+}
+
+template <int F>
+ExactSum<F> get_words(const Planes& planes, size_t& k, size_t i) {
+  std::array<uint32_t, 4> words;
+  for (uint32_t& word : words) word = planes.data[k++][i];
+  return ExactSum<F>::from_words(words);
 }
 
 Imf::FrameBuffer frame_buffer(Planes& p, int width) {
@@ -103,18 +114,10 @@ void write_exr(const std::string& path, const Film& film, const RenderMetadata& 
       for (int c = 0; c < 3; ++c) planes.data[k++][i] = float_bits(v[c]);
     planes.data[k++][i] = p.samples();
     for (int cls = 0; cls < 2; ++cls) {
-      for (int c = 0; c < 3; ++c) {
-        uint64_t bits = std::bit_cast<uint64_t>(p.sum[cls][c]);
-        planes.data[k++][i] = uint32_t(bits >> 32);
-        planes.data[k++][i] = uint32_t(bits);
-      }
+      for (const auto& sum : p.sum[cls].channel) put_words(sum, planes, k, i);
       planes.data[k++][i] = p.count[cls];
     }
-    for (int c = 0; c < 3; ++c) {
-      uint64_t bits = std::bit_cast<uint64_t>(p.sum_squares[c]);
-      planes.data[k++][i] = uint32_t(bits >> 32);
-      planes.data[k++][i] = uint32_t(bits);
-    }
+    for (const auto& sum : p.sum_squares.channel) put_words(sum, planes, k, i);
     planes.data[k++][i] = p.next;
   }
   Imf::Header header(film.width, film.height);
@@ -129,6 +132,9 @@ RenderFile read_exr_state(const std::string& path) {
     const Imf::Header& header = file.header();
     auto [width, height] = image_size(header);
     Film film(width, height);
+    if (header.channels().findChannel("state.A.R.hi"))
+      throw std::runtime_error("its state holds floating-point sums, from a pmjtrace older than exact merging: "
+                               "render it again");
     Planes planes = layout(film.pixels.size());
     for (size_t k = 0; k < planes.names.size(); ++k)
       if (!header.channels().findChannel(planes.names[k]))
@@ -141,21 +147,15 @@ RenderFile read_exr_state(const std::string& path) {
       PixelSums& p = film.pixels[i];
       size_t k = state;
       for (int cls = 0; cls < 2; ++cls) {
-        for (int c = 0; c < 3; ++c) {
-          uint64_t hi = planes.data[k++][i], lo = planes.data[k++][i];
-          p.sum[cls][c] = std::bit_cast<double>(hi << 32 | lo);
-        }
+        for (auto& sum : p.sum[cls].channel) sum = get_words<PixelSums::sum_fraction_bits>(planes, k, i);
         p.count[cls] = planes.data[k++][i];
       }
-      for (int c = 0; c < 3; ++c) {
-        uint64_t hi = planes.data[k++][i], lo = planes.data[k++][i];
-        p.sum_squares[c] = std::bit_cast<double>(hi << 32 | lo);
-      }
+      for (auto& sum : p.sum_squares.channel) sum = get_words<PixelSums::square_fraction_bits>(planes, k, i);
       p.next = planes.data[k++][i];
     }
     return {std::move(film), read_metadata(header)};
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot resume: " + e.what());
+    throw std::runtime_error(path + ": cannot read the render state: " + e.what());
   }
 }
 

@@ -3,10 +3,11 @@
 // render) never sees a partial image.
 //
 // Layers: R, G, B (the pixel mean), A.R/G/B and B.R/G/B (the class means), spp. The exact
-// accumulator state rides along as 32-bit integer channels, state.{A,B}.{R,G,B}.{hi,lo}
-// (the two halves of each double sum), state.{A,B}.count and state.squares.{R,G,B}.{hi,lo}
-// (the sum of squares) and state.next (each pixel's next sample index), so that a render resumed
-// from the file continues bit for bit.
+// accumulator state rides along as 32-bit integer channels: state.{A,B}.{R,G,B}.w0..w3 (the
+// four words of each class's exact sum, film/exact_sum.h, least significant first),
+// state.{A,B}.count, state.squares.{R,G,B}.w0..w3 (the sum of squares) and state.next (each
+// pixel's next sample index), so that a render resumed from the file continues bit for bit
+// and renders of disjoint sample ranges merge exactly.
 #pragma once
 
 #include <span>

@@ -1,6 +1,7 @@
 #include "film/metadata.h"
 
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 #include <ImfDoubleAttribute.h>
@@ -16,6 +17,8 @@ namespace key {
 constexpr const char* sequence = "pmjtrace.sequence";
 constexpr const char* seed = "pmjtrace.seed";
 constexpr const char* scene = "pmjtrace.scene";
+constexpr const char* scene_hash = "pmjtrace.sceneHash";
+constexpr const char* camera = "pmjtrace.camera";
 constexpr const char* pixel_sampling = "pmjtrace.pixelSampling";
 constexpr const char* pairing = "pmjtrace.pairing";
 constexpr const char* screen_space = "pmjtrace.screenSpace";
@@ -24,6 +27,11 @@ constexpr const char* render_seconds = "pmjtrace.renderTimeSeconds";
 constexpr const char* shutter_open = "pmjtrace.shutterOpen";
 constexpr const char* shutter_close = "pmjtrace.shutterClose";
 constexpr const char* intersection = "pmjtrace.intersection";
+constexpr const char* max_depth = "pmjtrace.maxDepth";
+constexpr const char* roulette_depth = "pmjtrace.rouletteDepth";
+constexpr const char* strategy = "pmjtrace.strategy";
+constexpr const char* classes = "pmjtrace.classes";
+constexpr const char* sample_ranges = "pmjtrace.sampleRanges";
 constexpr const char* adaptive_threshold = "pmjtrace.adaptiveThreshold";
 constexpr const char* adaptive_rule = "pmjtrace.adaptiveRule";
 constexpr const char* mean_spp = "pmjtrace.meanSpp";
@@ -54,6 +62,13 @@ class Reader {
   double required_number(const char* key) const {
     if (auto n = number(key)) return *n;
     throw missing(key);
+  }
+  int required_integer(const char* key) const {
+    const double n = required_number(key);
+    if (!(n >= 0 && n <= 1e6) || n != std::floor(n))
+      throw std::runtime_error("the attribute '" + std::string(key) + "' holds " + std::to_string(n) +
+                               ", not a count");
+    return int(n);
   }
   // A name that `parse` turns into a value, or `fallback` where the key is absent.
   template <class T, class Parse>
@@ -88,6 +103,8 @@ void write_metadata(const RenderMetadata& m, Imf::Header& header) {
   put(header, key::sequence, m.sequence);
   put(header, key::seed, std::to_string(m.seed));
   put(header, key::scene, m.scene);
+  put(header, key::scene_hash, m.scene_hash);
+  put(header, key::camera, m.camera);
   put(header, key::pixel_sampling, pixel_sampling_name(m.layout.pixel));
   put(header, key::pairing, pairing_name(m.layout.pairing));
   put(header, key::screen_space, screen_space_name(m.layout.screen));
@@ -96,6 +113,11 @@ void write_metadata(const RenderMetadata& m, Imf::Header& header) {
   put(header, key::shutter_open, m.shutter_open);
   put(header, key::shutter_close, m.shutter_close);
   put(header, key::intersection, m.intersection);
+  put(header, key::max_depth, double(m.max_depth));
+  put(header, key::roulette_depth, double(m.roulette_depth));
+  put(header, key::strategy, m.strategy);
+  put(header, key::classes, m.classes);
+  if (!m.ranges.empty()) put(header, key::sample_ranges, format_sample_ranges(m.ranges));
   if (m.adaptive) {
     put(header, key::adaptive_threshold, m.adaptive->threshold);
     put(header, key::adaptive_rule, m.adaptive->rule);
@@ -117,6 +139,14 @@ RenderMetadata read_metadata(const Imf::Header& header) {
   m.shutter_open = r.number(key::shutter_open).value_or(0.0);
   m.shutter_close = r.number(key::shutter_close).value_or(0.0);
   if (const std::string* intersection = r.text(key::intersection)) m.intersection = *intersection;
+  m.scene_hash = r.required_text(key::scene_hash);
+  m.camera = r.required_text(key::camera);
+  m.max_depth = r.required_integer(key::max_depth);
+  m.roulette_depth = r.required_integer(key::roulette_depth);
+  m.strategy = r.required_text(key::strategy);
+  m.classes = r.required_text(key::classes);
+  if (r.text(key::sample_ranges))
+    m.ranges = r.parsed<SampleRanges>(key::sample_ranges, parse_sample_ranges, std::nullopt);
   if (auto threshold = r.number(key::adaptive_threshold)) {
     // Files from before the least-squares rule was offered used the relative one.
     const std::string* rule = r.text(key::adaptive_rule);

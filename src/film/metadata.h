@@ -8,6 +8,7 @@
 
 #include <ImfForward.h>
 
+#include "film/sample_ranges.h"
 #include "sampling/sample_layout.h"
 
 namespace pmj {
@@ -16,11 +17,18 @@ struct RenderMetadata {
   std::string sequence;        // pmjtrace.sequence
   uint64_t seed = 1;           // pmjtrace.seed, as text: a double cannot hold every seed
   std::string scene;           // pmjtrace.scene: the file as given
+  std::string scene_hash;      // pmjtrace.sceneHash: of the scene's files' bytes (render/gltf_file.h)
+  std::string camera;          // pmjtrace.camera: --camera as given (empty: the scene's first)
   SampleLayout layout;         // pmjtrace.pixelSampling, .pairing, .screenSpace
   double spp = 0;              // pmjtrace.spp: the most samples any pixel holds
   double render_seconds = 0;   // pmjtrace.renderTimeSeconds, over every resumed run
   double shutter_open = 0, shutter_close = 0;  // pmjtrace.shutterOpen, .shutterClose
   std::string intersection = "watertight";    // pmjtrace.intersection: render/ray_tracer.h's names
+  int max_depth = 0;           // pmjtrace.maxDepth
+  int roulette_depth = 0;      // pmjtrace.rouletteDepth
+  std::string strategy;        // pmjtrace.strategy: mis, light or bsdf
+  std::string classes;         // pmjtrace.classes: sequence or even-odd (render/renderer.h)
+  SampleRanges ranges;         // pmjtrace.sampleRanges: uniform renders only (empty: adaptive)
 
   struct Adaptive {
     double threshold = 0;  // pmjtrace.adaptiveThreshold
@@ -37,7 +45,9 @@ void write_metadata(const RenderMetadata& metadata, Imf::Header& header);
 
 // Throws std::runtime_error naming the attribute that is missing or malformed. Files from
 // before pairings and screen-space modes were offered hold shuffled samples, independent
-// across the screen; from before the intersection was a choice, watertight ones.
+// across the screen; from before the intersection was a choice, watertight ones. (Files
+// from before exact merging, which added the scene hash, the path settings and the ranges,
+// cannot be read for their state at all: film/exr_file.h.)
 RenderMetadata read_metadata(const Imf::Header& header);
 
 }  // namespace pmj

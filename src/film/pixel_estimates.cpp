@@ -20,7 +20,7 @@ glm::dvec3 sample_variance(const PixelSums& p) {
   if (n < 2) return glm::dvec3(unknown);
   glm::dvec3 m = p.mean();
   // Clamped: cancellation can leave a constant pixel's sum a hair negative.
-  return glm::max(p.sum_squares - n * m * m, glm::dvec3(0.0)) / (n - 1);
+  return glm::max(p.squares() - n * m * m, glm::dvec3(0.0)) / (n - 1);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ struct MeanVariance {
 MeanVariance mean_variance(const PixelSums& p) {
   const double n = p.samples();
   const glm::dvec3 mean = p.mean(), d = mean - p.class_mean(0);
-  const glm::dvec3 spread = glm::max(glm::dvec3(0.0), (p.sum_squares / n - mean * mean) * (n / (n - 1)));
+  const glm::dvec3 spread = glm::max(glm::dvec3(0.0), (p.squares() / n - mean * mean) * (n / (n - 1)));
   return {glm::dot(d, d), (spread.x + spread.y + spread.z) / n};
 }
 

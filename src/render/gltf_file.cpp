@@ -4,8 +4,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include <OpenImageIO/hash.h>
 
 #include "render/gltf_scene.h"
 
@@ -19,6 +22,7 @@ namespace fs = std::filesystem;
 struct FileAccess {
   fs::path folder;
   std::string refusal;  // why the last read was refused, for the error message
+  OIIO::SHA1 content;   // of the scene's files (GltfFile::content_hash)
 };
 
 // A relative URI inside the scene's folder, or a reason to refuse it.
@@ -33,23 +37,23 @@ std::string check_relative_uri(const std::string& uri) {
   return {};
 }
 
-// tinygltf asks about "folder/uri"; the checks apply to the URI as written. Returns false,
-// and records why, when the URI is refused.
-bool allowed(const std::string& path, FileAccess& access) {
+// tinygltf asks about "folder/uri"; the checks apply to the URI as written. Returns the URI,
+// or nothing, recording why, when it is refused.
+std::optional<std::string> relative_uri(const std::string& path, FileAccess& access) {
   std::string uri = path;
   std::string prefix = access.folder.string();
   if (!prefix.empty() && uri.rfind(prefix + "/", 0) == 0) uri = uri.substr(prefix.size() + 1);
   if (std::string reason = check_relative_uri(uri); !reason.empty()) {
     if (access.refusal.empty()) access.refusal = reason;
-    return false;
+    return std::nullopt;
   }
-  return true;
+  return uri;
 }
 
 bool file_exists(const std::string& path, void* user) {
   auto& access = *static_cast<FileAccess*>(user);
   std::error_code ec;
-  return allowed(path, access) && fs::is_regular_file(path, ec);
+  return relative_uri(path, access) && fs::is_regular_file(path, ec);
 }
 
 // No shell expansion of any kind: the path is used as written.
@@ -72,7 +76,8 @@ std::string read_bytes(const std::string& path, std::vector<unsigned char>& out)
 
 bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto& access = *static_cast<FileAccess*>(user);
-  if (!allowed(path, access)) {
+  const std::optional<std::string> uri = relative_uri(path, access);
+  if (!uri) {
     if (err) *err = access.refusal;
     return false;
   }
@@ -80,6 +85,13 @@ bool read_file(std::vector<unsigned char>* out, std::string* err, const std::str
     if (err) *err = "'" + clipped(path) + "': " + error;
     return false;
   }
+  // The URI as written, not the path: the same scene in another folder hashes the same.
+  const std::string size = std::to_string(out->size());
+  for (std::string_view field : {std::string_view(*uri), std::string_view(size)}) {
+    access.content.append(field);
+    access.content.append("", 1);  // a separator no URI holds
+  }
+  access.content.append(out->data(), out->size());
   return true;
 }
 
@@ -192,15 +204,16 @@ std::string clipped_words(const std::string& message, size_t word_limit) {
   return out;
 }
 
-tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string>& warnings) {
+GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warnings) {
   std::vector<unsigned char> bytes;
   if (std::string error = read_bytes(path, bytes); !error.empty()) throw SceneError(path + ": " + error);
+  FileAccess access{fs::path(path).parent_path(), {}, {}};
+  access.content.append(bytes.data(), bytes.size());
   const bool binary = fs::path(path).extension() == ".glb" || (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0);
   const std::string_view json =
       binary ? glb_json(bytes, path) : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   check_json_depth(json, path);
 
-  FileAccess access{fs::path(path).parent_path(), {}};
   tinygltf::TinyGLTF gltf;
   gltf.SetFsCallbacks({file_exists, keep_path, read_file, refuse_write, &access});
   gltf.SetImageLoader(keep_image_undecoded, nullptr);
@@ -234,7 +247,7 @@ tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string
       warnings.push_back(path + ": uses the extension " + clipped(extension) +
                          ", which pmjtrace does not support: ignored, with what falls back on it");
   check_buffer_views(model, path);
-  return model;
+  return {std::move(model), access.content.digest()};
 }
 
 }  // namespace pmj

@@ -20,8 +20,16 @@ constexpr int max_json_depth = 512;
 // length field is 32 bits, and tinygltf holds sizes in ints in places.
 constexpr uint64_t max_file_bytes = uint64_t(1) << 31;
 
+struct GltfFile {
+  tinygltf::Model model;
+  // SHA-1 of the file's bytes and of every external file it read (each with its URI), in
+  // the order read: what says that two renders, perhaps on different machines, are of the
+  // same scene (film/merge.h).
+  std::string content_hash;
+};
+
 // Throws SceneError naming `path` and what is wrong. `warnings` gains tinygltf's warnings.
-tinygltf::Model read_gltf_model(const std::string& path, std::vector<std::string>& warnings);
+GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warnings);
 
 // Long texts from a file (a data URI, an unknown name) cut to at most about `limit`
 // characters for a message.

@@ -29,6 +29,7 @@ class Loader {
     read_model();
     Scene scene;
     scene.source = path_;
+    scene.content_hash = content_hash_;
     load_materials(scene);
     int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
     if (model_.scenes.empty()) fail("the file has no scene");
@@ -61,7 +62,11 @@ class Loader {
       warnings_.push_back(text);
   }
 
-  void read_model() { model_ = read_gltf_model(path_, warnings_); }
+  void read_model() {
+    GltfFile file = read_gltf_model(path_, warnings_);
+    model_ = std::move(file.model);
+    content_hash_ = std::move(file.content_hash);
+  }
 
   // --- materials ---
 
@@ -720,6 +725,7 @@ class Loader {
   std::vector<std::string>& warnings_;
   uint64_t scene_vertices_ = 0;
   tinygltf::Model model_;
+  std::string content_hash_;
   uint32_t default_material_ = 0;
   bool camera_found_ = false;
   std::map<int, NodeTracks> animated_;  // node -> its animated properties

@@ -169,13 +169,13 @@ PassStats render_pixels(const SceneView& view, const Sequence& sequence, const P
             for (size_t k = 0; k < b.requests.size(); ++k) {
               const SampleRequest& r = b.requests[k];
               const glm::vec3 l = b.radiance[k];
-              if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z)) {
+              if (!PixelSums::accepts(l)) {
                 ++non_finite;
                 if (bad.size() < max_logged_non_finite) bad.push_back({r.x, r.y, r.index});
                 continue;
               }
               const int c = classes == ClassSplit::even_odd ? int(r.index & 1) : b.classes[k];
-              film.at(r.x, r.y).add(c, glm::dvec3(l));
+              film.at(r.x, r.y).add(c, l);
             }
             b.requests.clear();
           };

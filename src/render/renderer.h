@@ -22,7 +22,7 @@ struct NonFiniteSample {
 
 struct PassStats {
   uint64_t samples = 0;
-  uint64_t non_finite = 0;
+  uint64_t non_finite = 0;  // samples dropped: non-finite, or beyond the film's range (film.h)
   std::vector<NonFiniteSample> first_non_finite;  // the first few, in pixel order
 };
 

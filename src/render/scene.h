@@ -83,7 +83,8 @@ struct Camera {
 };
 
 struct Scene {
-  std::string source;  // the file it came from, for messages and metadata
+  std::string source;        // the file it came from, for messages and metadata
+  std::string content_hash;  // of its files' bytes (render/gltf_file.h)
   float shutter_open = 0, shutter_close = 0;  // animation time, seconds
   std::vector<Mesh> meshes;
   std::vector<Material> materials;

@@ -18,6 +18,8 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:
 add_test(NAME render_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:pmjtrace>
           ${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf ${data}/textured-screen.gltf)
+add_test(NAME merge_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/merge_cli_test.sh $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR}/scenes/cornell-box.gltf)
 
 # Hostile scene files and command lines (scripts/make_hostile_scenes.py): each refused with a
 # message naming the file and the element, or rendered with finite pixels, never a crash, a hang
@@ -30,4 +32,4 @@ add_test(NAME gltf_corpus
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_corpus_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR})
 
 set_tests_properties(scripts.plot_convergence scripts.plot_points scripts.plot_spectra scripts.plot_compare cli
-                     render_cli hostile_scenes gltf_corpus PROPERTIES LABELS end_to_end)
+                     render_cli merge_cli hostile_scenes gltf_corpus PROPERTIES LABELS end_to_end)

@@ -195,7 +195,7 @@ expect_error "--max-depth" "$scene" --max-depth 0
 expect_error "--spp" "$scene" --spp 0
 expect_error "unknown sequence" "$scene" --sequence nope
 expect_error "--debug-sample" "$scene" --debug-sample 1,2
-expect_error "cannot resume" "$scene" --resume "$work/missing.exr"
+expect_error "cannot read the render state" "$scene" --resume "$work/missing.exr"
 expect_error "differs from the 1 stored" "$scene" --resume "$work/resumed.exr" --seed 2
 expect_error "multiple of 4" "$scene" --adaptive 0.1 --min-spp 6
 expect_error "need --adaptive" "$scene" --min-spp 8

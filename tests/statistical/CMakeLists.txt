@@ -5,6 +5,7 @@ add_executable(pmjtrace_statistical_tests
   test_render.cpp)
 target_include_directories(pmjtrace_statistical_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(pmjtrace_statistical_tests PRIVATE pmjtrace_analysis pmjtrace_bench GTest::gtest_main)
+target_compile_definitions(pmjtrace_statistical_tests PRIVATE PMJTRACE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(pmjtrace_statistical_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS statistical)
 
 set(script_tests)

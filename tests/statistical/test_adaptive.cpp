@@ -13,12 +13,12 @@
 namespace pmj {
 namespace {
 
-// A film of w x h pixels, each with n samples split evenly, class A's mean `a` and B's `b`.
+// A film of w x h pixels, each with n samples split evenly, class A's all `a` and B's all `b`.
 Film film_of(int w, int h, uint32_t n, double a, double b) {
   Film film(w, h);
   for (PixelSums& p : film.pixels) {
-    p.sum[0] = glm::dvec3(a * (n / 2)), p.sum[1] = glm::dvec3(b * (n - n / 2));
-    p.count[0] = n / 2, p.count[1] = n - n / 2, p.next = n;
+    for (uint32_t i = 0; i < n; ++i) p.add(i < n / 2 ? 0 : 1, glm::vec3(float(i < n / 2 ? a : b)));
+    p.next = n;
   }
   return film;
 }
@@ -33,12 +33,19 @@ TEST(AdaptiveErrors, AreTheNormalisedHalfBufferDifference) {
   EXPECT_TRUE(std::isinf(adaptive_errors(film_of(1, 1, 1, 0.2, 0.4), 0)[0]));  // class B empty
 }
 
-// A pixel whose samples have variance `variance` per channel (through its sum of squares),
-// with n samples and class means a and b.
+// A pixel of n samples (n a multiple of 4) whose sample variance is `variance` per channel,
+// with class means a and b: each class's samples alternate its mean plus and minus a spread
+// d, the class separation supplying the rest of the variance.
 PixelSums pixel_of(uint32_t n, double a, double b, double variance) {
-  PixelSums p = film_of(1, 1, n, a, b).pixels[0];
-  const double mean = p.mean().x;
-  p.sum_squares = glm::dvec3(n * (mean * mean + variance * (n - 1) / n));
+  const double separation = (a - b) / 2, d2 = variance * (n - 1) / n - separation * separation;
+  EXPECT_GE(d2, 0.0) << "the class means alone have more variance than asked for";
+  const double d = std::sqrt(std::max(d2, 0.0));
+  PixelSums p;
+  for (uint32_t i = 0; i < n; ++i) {
+    const double mean = i < n / 2 ? a : b;
+    p.add(i < n / 2 ? 0 : 1, glm::vec3(float(i % 2 ? mean - d : mean + d)));
+  }
+  p.next = n;
   return p;
 }
 
@@ -74,7 +81,10 @@ TEST(AdaptiveErrors, WindowsOfAnyRadiusHoldTheirPixels) {
   Film film(w, h);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.1, 1.0);
-  for (PixelSums& p : film.pixels) p = pixel_of(8, u(rng), u(rng), 0.1 * u(rng));
+  for (PixelSums& p : film.pixels) {
+    const double a = u(rng), b = u(rng);
+    p = pixel_of(8, a, b, (a - b) * (a - b) / 4 * 8 / 7 + 0.1 * u(rng));
+  }
   for (int r : {1, 2, 4}) {
     const std::vector<float> own = adaptive_errors(film, 0), relative = adaptive_errors(film, r),
                              least_squares = adaptive_errors(film, r, AdaptiveRule::least_squares);
@@ -88,12 +98,12 @@ TEST(AdaptiveErrors, WindowsOfAnyRadiusHoldTheirPixels) {
             own_sum += own[size_t(v) * w + c];
             const glm::dvec3 d = q.mean() - q.class_mean(0);
             classes += glm::dot(d, d);
-            const glm::dvec3 m = q.mean(), spread = (q.sum_squares / 8.0 - m * m) * (8.0 / 7.0);
+            const glm::dvec3 m = q.mean(), spread = (q.squares() / 8.0 - m * m) * (8.0 / 7.0);
             independent += (spread.x + spread.y + spread.z) / 8;
           }
         const size_t i = size_t(y) * w + x;
         EXPECT_NEAR(relative[i], std::max(double(own[i]), own_sum / n), 1e-6) << x << "," << y << " r " << r;
-        const glm::dvec3 m = film.pixels[i].mean(), spread = (film.pixels[i].sum_squares / 8.0 - m * m) * (8.0 / 7.0);
+        const glm::dvec3 m = film.pixels[i].mean(), spread = (film.pixels[i].squares() / 8.0 - m * m) * (8.0 / 7.0);
         const double expected = std::sqrt(classes / independent * (spread.x + spread.y + spread.z) / 8 / 8);
         EXPECT_NEAR(least_squares[i], expected, 1e-6 * expected) << x << "," << y << " r " << r;
       }

@@ -1,14 +1,17 @@
 // The renderer against closed forms, and its determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include <tbb/global_control.h>
 
 #include "film/exr_file.h"
+#include "film/merge.h"
 #include "render/gltf_scene.h"
 #include "render/renderer.h"
+#include "sampling/sequence_traits.h"
 #include "support/gltf_builder.h"
 #include "support/sequence_sampling.h"
 
@@ -121,23 +124,7 @@ TEST_F(Furnace, NonFiniteRadianceIsCountedNotAccumulated) {
   EXPECT_FALSE(std::isfinite(replay.x));
 }
 
-// 2^26 additions of 0.5 in float average to 0.125; the film's double sums keep 0.5.
-TEST(Film, AccumulatesInDouble) {
-  PixelSums p;
-  for (uint32_t i = 0; i < (1u << 26); ++i) p.add(i & 1, glm::dvec3(0.5f));
-  EXPECT_DOUBLE_EQ(p.mean().x, 0.5);
-}
-
-bool same_film(const Film& a, const Film& b) {
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    const auto& p = a.pixels[i];
-    const auto& q = b.pixels[i];
-    if (std::memcmp(&p.sum, &q.sum, sizeof p.sum) || p.count[0] != q.count[0] || p.count[1] != q.count[1] ||
-        std::memcmp(&p.sum_squares, &q.sum_squares, sizeof p.sum_squares) || p.next != q.next)
-      return false;
-  }
-  return true;
-}
+bool same_film(const Film& a, const Film& b) { return a.pixels == b.pixels; }
 
 // The same samples give the same bits, whatever the threads and the passes.
 TEST_F(Furnace, BitIdenticalAcrossThreadsAndPasses) {
@@ -180,6 +167,45 @@ TEST_F(Furnace, ResumedFromTheFileEqualsOneShot) {
   render_pass(s.view(), seq, settings, resumed, 48);
   EXPECT_TRUE(same_film(resumed, one_shot));
   EXPECT_EQ(file.metadata, meta);
+}
+
+// Renders of disjoint sample ranges, merged in any order, hold the bits of one render of
+// their union, for every sequence in its default layout: equal and unequal halves, one
+// sample per range, and the inputs reversed.
+TEST(MergedRanges, EqualOneRenderBitForBit) {
+  LoadedScene s = load(std::string(PMJTRACE_SCENES_DIR) + "/cornell-box.gltf");
+  const PathSettings settings{5, 2, LightStrategy::mis};
+  constexpr uint32_t spp = 16;
+  const std::vector<SampleRanges> splits = {
+      {{0, 8}, {8, 8}}, {{0, 3}, {3, 13}}, {{15, 1}, {0, 15}}, [] {
+        SampleRanges ones;
+        for (uint32_t i = spp; i-- > 0;) ones.push_back({i, 1});  // last index first
+        return ones;
+      }()};
+  for (const std::string& name : test::all_sequence_names()) {
+    const Sequence sequence = make_sequence(name, 3);
+    const SampleLayout layout{PixelSampling::box, default_pairing(sequence), ScreenSpace::independent};
+    auto render = [&](SampleRange range) {
+      RenderFile file{Film(8, 6), {}};
+      for (PixelSums& p : file.film.pixels) p.next = range.start;
+      render_pass(s.view(), sequence, settings, file.film, range.count, layout);
+      file.metadata.ranges = {range};
+      return file;
+    };
+    const Film one = render({0, spp}).film;
+    for (const SampleRanges& split : splits) {
+      std::vector<NamedRender> parts;
+      for (const SampleRange& r : split) parts.push_back({format_sample_ranges({r}), render(r)});
+      for (bool reversed : {false, true}) {
+        if (reversed) std::reverse(parts.begin(), parts.end());
+        const RenderFile merged = merge_renders(parts);
+        EXPECT_TRUE(same_film(merged.film, one)) << name << " split " << format_sample_ranges(split)
+                                                 << (reversed ? " reversed" : "");
+        EXPECT_EQ(merged.metadata.ranges, (SampleRanges{{0, spp}}));
+        EXPECT_EQ(merged.metadata.spp, double(spp));
+      }
+    }
+  }
 }
 
 // With the pixel position fixed at the centre, a pixel sees only what lies under its centre:

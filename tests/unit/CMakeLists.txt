@@ -4,11 +4,13 @@ add_executable(pmjtrace_unit_tests
   test_bits.cpp
   test_blue_noise.cpp
   test_classes.cpp
+  test_exact_sum.cpp
   test_image_comparison.cpp
   test_metadata.cpp
   test_pairing.cpp
   test_ray_batches.cpp
   test_reference_files.cpp
+  test_sample_ranges.cpp
   test_scatter_kernel.cpp
   test_scene_loading.cpp
   test_screen_space.cpp
