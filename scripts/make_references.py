@@ -60,15 +60,16 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
-def make_reference(args, name, work):
+def render_arguments(name):
+    """The scene of reference NAME (relative to the repository, as the EXR records it) and the
+    render options that make it, apart from the spp, the threads and the output."""
+    scene, resolution, flags, _ = SCENES[name]
+    return scene, ["--res", resolution, "--sequence", SEQUENCE, "--seed", str(SEED), *flags]
+
+
+def reduce_render(args, name, full, seconds):
+    """Writes the reference of the render FULL and returns its record."""
     scene, resolution, flags, role = SCENES[name]
-    full = Path(work) / f"{name}.exr"
-    # The scene is named relative to the repository, as the EXR records it.
-    render = ["render", scene, "--res", resolution, "--spp", str(args.spp), "--sequence", SEQUENCE,
-              "--seed", str(SEED), "--threads", str(args.threads), "-o", str(full), *flags]
-    start = time.monotonic()
-    run_pmjtrace(args.pmjtrace, render, cwd=REPOSITORY)
-    seconds = time.monotonic() - start
     output = args.output_dir / f"{name}.exr"
     printed = run_pmjtrace(args.pmjtrace, ["reference", str(full), "-o", str(output)])
     match = re.search(r"predicted RMSE of .*: (\S+)", printed)
@@ -77,6 +78,15 @@ def make_reference(args, name, work):
     return {"scene": scene, "resolution": resolution, "flags": flags, "role": role, "sequence": SEQUENCE,
             "seed": SEED, "spp": args.spp, "seconds": round(seconds, 1), "threads": args.threads,
             "predicted_rmse": float(match.group(1))}
+
+
+def make_reference(args, name, work):
+    scene, arguments = render_arguments(name)
+    full = Path(work) / f"{name}.exr"
+    render = ["render", scene, *arguments, "--spp", str(args.spp), "--threads", str(args.threads), "-o", str(full)]
+    start = time.monotonic()
+    run_pmjtrace(args.pmjtrace, render, cwd=REPOSITORY)
+    return reduce_render(args, name, full, time.monotonic() - start)
 
 
 def readme(records):

@@ -59,9 +59,9 @@ uint64_t available_memory() {
 }  // namespace
 
 void check_memory_for(int width, int height) {
-  // Per pixel: the film's exact sums; 32 planes of 4 bytes while its EXR is written; an
+  // Per pixel: the film's exact sums; 50 planes of 4 bytes while its EXR is written; an
   // adaptive pass's mean, variances and count (80 bytes) and error (4).
-  constexpr uint64_t bytes_per_pixel = sizeof(PixelSums) + 32 * 4 + 84;
+  constexpr uint64_t bytes_per_pixel = sizeof(PixelSums) + 50 * 4 + 84;
   const uint64_t needed = uint64_t(width) * uint64_t(height) * bytes_per_pixel, available = available_memory();
   if (available > 0 && needed > available)
     throw std::runtime_error("--res " + std::to_string(width) + "x" + std::to_string(height) + ": a render this size needs " +

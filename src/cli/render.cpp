@@ -88,10 +88,11 @@ void report_progress(bool terminal, int pass, uint32_t done, uint32_t total, dou
                rate * 1e-6, eta);
 }
 
-LightStrategy parse_strategy(const std::string& s) {
+std::optional<LightStrategy> parse_strategy(const std::string& s) {
   if (s == "mis") return LightStrategy::mis;
   if (s == "light") return LightStrategy::light_only;
-  return LightStrategy::bsdf_only;
+  if (s == "bsdf") return LightStrategy::bsdf_only;
+  return std::nullopt;
 }
 
 // Shutter times as --shutter takes them, so that they read back as the same floats.
@@ -108,6 +109,20 @@ const char* class_split_name(bool even_odd) { return even_odd ? "even-odd" : "se
 RenderFile resume_film(RenderOptions& o) {
   RenderFile file = read_exr_state(o.resume);
   const RenderMetadata& stored = file.metadata;
+  // What the options cannot be, the file must not hold either.
+  auto known = [&](const char* key, const std::string& value, bool ok) {
+    if (!ok)
+      throw std::runtime_error(o.resume + ": the attribute '" + key + "' holds '" + value +
+                               "', which pmjtrace does not know");
+  };
+  known("pmjtrace.intersection", stored.intersection, parse_intersection(stored.intersection).has_value());
+  known("pmjtrace.strategy", stored.strategy, parse_strategy(stored.strategy).has_value());
+  known("pmjtrace.classes", stored.classes,
+        stored.classes == class_split_name(false) || stored.classes == class_split_name(true));
+  known("pmjtrace.maxDepth", std::to_string(stored.max_depth), stored.max_depth >= 1 && stored.max_depth <= 64);
+  known("pmjtrace.rouletteDepth", std::to_string(stored.roulette_depth), stored.roulette_depth <= 64);
+  if (stored.adaptive)
+    known("pmjtrace.adaptiveRule", stored.adaptive->rule, parse_adaptive_rule(stored.adaptive->rule).has_value());
   auto adopt = [&](std::string& option, bool given, const char* name, std::string_view value) {
     if (given && option != value)
       throw std::runtime_error("--" + std::string(name) + " " + option + " differs from the " + std::string(value) +
@@ -125,9 +140,6 @@ RenderFile resume_film(RenderOptions& o) {
   if (stored.adaptive) adopt(o.adaptive_rule, o.gave_adaptive_rule, "adaptive-rule", stored.adaptive->rule);
   adopt(o.pairing, o.gave_pairing, "pairing", pairing_name(stored.layout.pairing));
   adopt(o.screen_space, o.gave_screen_space, "screen-space", screen_space_name(stored.layout.screen));
-  if (!parse_intersection(stored.intersection))
-    throw std::runtime_error(o.resume + ": the attribute 'pmjtrace.intersection' holds '" + stored.intersection +
-                             "', which pmjtrace does not know");
   adopt(o.intersection, o.gave_intersection, "intersection", stored.intersection);
   auto adopt_count = [&](int& option, bool given, const char* name, int value) {
     std::string text = std::to_string(option);
@@ -361,7 +373,7 @@ void run_render(RenderOptions o) {
   if (!supports_screen_space(sequence, layout.screen))
     throw std::runtime_error("--screen-space " + o.screen_space + ": " + o.sequence +
                              " loses its strata under a digit xor (use " + sequences_supporting(layout.screen) + ")");
-  PathSettings settings{o.max_depth, o.roulette_depth, parse_strategy(o.strategy)};
+  PathSettings settings{o.max_depth, o.roulette_depth, *parse_strategy(o.strategy)};
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);

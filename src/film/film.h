@@ -21,9 +21,9 @@ struct PixelSums {
   static constexpr int sum_fraction_bits = 62, square_fraction_bits = 32;
 
   ExactRgb<sum_fraction_bits> sum[2];  // per class
-  uint32_t count[2]{};                 // per class
   ExactRgb<square_fraction_bits> sum_squares;
-  uint32_t next = 0;  // the index of the pixel's next sample (a dropped one is skipped)
+  uint32_t count[2]{};  // per class
+  uint32_t next = 0;    // the index of the pixel's next sample (a dropped one is skipped)
 
   // Whether a sample can be accumulated: finite, and small enough for the sums' range.
   static bool accepts(glm::vec3 v) {

@@ -70,14 +70,12 @@ class Reader {
                                ", not a count");
     return int(n);
   }
-  // A name that `parse` turns into a value, or `fallback` where the key is absent.
-  template <class T, class Parse>
-  T parsed(const char* key, Parse parse, std::optional<T> fallback) const {
-    const std::string* t = text(key);
-    if (!t && fallback) return *fallback;
-    if (!t) throw missing(key);
-    if (auto value = parse(*t)) return *value;
-    throw malformed(key, *t);
+  // A text that `parse` turns into a value.
+  template <class Parse>
+  auto parsed(const char* key, Parse parse) const {
+    const std::string& t = required_text(key);
+    if (auto value = parse(t)) return *value;
+    throw malformed(key, t);
   }
   std::runtime_error malformed(const char* key, const std::string& value) const {
     return std::runtime_error("the attribute '" + std::string(key) + "' holds '" + value + "', which pmjtrace does not know");
@@ -129,29 +127,26 @@ RenderMetadata read_metadata(const Imf::Header& header) {
   const Reader r(header);
   RenderMetadata m;
   m.sequence = r.required_text(key::sequence);
-  m.seed = r.parsed<uint64_t>(key::seed, parse_seed, std::nullopt);
+  m.seed = r.parsed(key::seed, parse_seed);
   m.scene = r.required_text(key::scene);
-  m.layout.pixel = r.parsed<PixelSampling>(key::pixel_sampling, parse_pixel_sampling, std::nullopt);
-  m.layout.pairing = r.parsed<Pairing>(key::pairing, parse_pairing, Pairing::shuffled);
-  m.layout.screen = r.parsed<ScreenSpace>(key::screen_space, parse_screen_space, ScreenSpace::independent);
-  m.spp = r.required_number(key::spp);
-  m.render_seconds = r.number(key::render_seconds).value_or(0.0);
-  m.shutter_open = r.number(key::shutter_open).value_or(0.0);
-  m.shutter_close = r.number(key::shutter_close).value_or(0.0);
-  if (const std::string* intersection = r.text(key::intersection)) m.intersection = *intersection;
   m.scene_hash = r.required_text(key::scene_hash);
   m.camera = r.required_text(key::camera);
+  m.layout.pixel = r.parsed(key::pixel_sampling, parse_pixel_sampling);
+  m.layout.pairing = r.parsed(key::pairing, parse_pairing);
+  m.layout.screen = r.parsed(key::screen_space, parse_screen_space);
+  m.spp = r.required_number(key::spp);
+  m.render_seconds = r.required_number(key::render_seconds);
+  m.shutter_open = r.required_number(key::shutter_open);
+  m.shutter_close = r.required_number(key::shutter_close);
+  m.intersection = r.required_text(key::intersection);
   m.max_depth = r.required_integer(key::max_depth);
   m.roulette_depth = r.required_integer(key::roulette_depth);
   m.strategy = r.required_text(key::strategy);
   m.classes = r.required_text(key::classes);
-  if (r.text(key::sample_ranges))
-    m.ranges = r.parsed<SampleRanges>(key::sample_ranges, parse_sample_ranges, std::nullopt);
-  if (auto threshold = r.number(key::adaptive_threshold)) {
-    // Files from before the least-squares rule was offered used the relative one.
-    const std::string* rule = r.text(key::adaptive_rule);
-    m.adaptive = RenderMetadata::Adaptive{*threshold, rule ? *rule : "relative", r.number(key::mean_spp).value_or(0.0)};
-  }
+  if (r.text(key::sample_ranges)) m.ranges = r.parsed(key::sample_ranges, parse_sample_ranges);
+  if (auto threshold = r.number(key::adaptive_threshold))
+    m.adaptive = RenderMetadata::Adaptive{*threshold, r.required_text(key::adaptive_rule),
+                                          r.required_number(key::mean_spp)};
   return m;
 }
 

@@ -43,11 +43,10 @@ struct RenderMetadata {
 
 void write_metadata(const RenderMetadata& metadata, Imf::Header& header);
 
-// Throws std::runtime_error naming the attribute that is missing or malformed. Files from
-// before pairings and screen-space modes were offered hold shuffled samples, independent
-// across the screen; from before the intersection was a choice, watertight ones. (Files
-// from before exact merging, which added the scene hash, the path settings and the ranges,
-// cannot be read for their state at all: film/exr_file.h.)
+// Throws std::runtime_error naming the attribute that is missing or malformed. Every key is
+// required but pmjtrace.sampleRanges (uniform renders only) and the adaptive ones (adaptive
+// renders only): files from before exact merging, which lack some, cannot be resumed or
+// merged at all (film/exr_file.h).
 RenderMetadata read_metadata(const Imf::Header& header);
 
 }  // namespace pmj

@@ -36,6 +36,10 @@ render --spp 32 -o "$work/one32.exr"
 "$pmjtrace" render "$scene" --resume "$work/merged.exr" --spp 32 -o "$work/resumed.exr" 2> "$work/log" \
   || fail "resume of a merged render: $(cat "$work/log")"
 identical "$work/one32.exr" "$work/resumed.exr" || fail "merged 20 spp resumed to 32 differs from 32 in one render"
+# An adaptive render can start from a merged uniform one (split the uniform part, then adapt).
+"$pmjtrace" render "$scene" --resume "$work/merged.exr" --adaptive 0.05 --spp 40 -o "$work/adapted.exr" 2> "$work/log" \
+  || fail "adaptive resume of a merged render: $(cat "$work/log")"
+oiiotool --info -v "$work/adapted.exr" | grep -q 'pmjtrace.meanSpp' || fail "the adapted render is not adaptive"
 # A range render resumes within its range, and a resumed range merges.
 render --sample-range 20:4 -o "$work/tail.exr"
 "$pmjtrace" render "$scene" --resume "$work/tail.exr" --sample-range 20:12 2> "$work/log" \

@@ -1,11 +1,11 @@
 // A render's metadata survives its EXR: every pmjtrace.* key is written and read back by one
-// struct, files from before a key existed read its old meaning, and a malformed one is
-// refused by name.
+// struct, and a missing or malformed one is refused by name.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include <ImfHeader.h>
+#include <ImfDoubleAttribute.h>
 #include <ImfStringAttribute.h>
 
 #include "film/exr_file.h"
@@ -23,12 +23,25 @@ RenderMetadata adaptive_render() {
   m.spp = 64;
   m.render_seconds = 1.25;
   m.shutter_open = 0.5, m.shutter_close = 0.75;
+  m.scene_hash = "0123abcd";
+  m.camera = "side";
+  m.max_depth = 7, m.roulette_depth = 2;
+  m.strategy = "light";
+  m.classes = "even-odd";
   m.adaptive = RenderMetadata::Adaptive{0.002, "least-squares", 37.5};
   return m;
 }
 
+RenderMetadata merged_render() {
+  RenderMetadata m = adaptive_render();
+  m.adaptive = std::nullopt;
+  m.ranges = {{0, 16}, {32, 8}};
+  m.spp = 24;
+  return m;
+}
+
 TEST(RenderMetadata, RoundTripsThroughAHeader) {
-  for (const RenderMetadata& m : {RenderMetadata{}, adaptive_render()}) {
+  for (const RenderMetadata& m : {RenderMetadata{}, adaptive_render(), merged_render()}) {
     Imf::Header header(4, 4);
     write_metadata(m, header);
     EXPECT_EQ(read_metadata(header), m);
@@ -45,23 +58,31 @@ TEST(RenderMetadata, RoundTripsThroughARenderFile) {
   std::filesystem::remove(path);
 }
 
-// Files written before pairings and screen-space modes were offered hold shuffled,
-// independent samples; before the least-squares rule, adaptive renders used the relative one.
-TEST(RenderMetadata, AbsentKeysReadTheirOldMeaning) {
+// Every key a render writes is read, and a file without one is refused by its name.
+TEST(RenderMetadata, RefusesAFileWithoutAnyOfItsKeys) {
   RenderMetadata m = adaptive_render();
   Imf::Header full(4, 4);
   write_metadata(m, full);
-  Imf::Header old(4, 4);
-  for (auto it = full.begin(); it != full.end(); ++it) {
-    const std::string name = it.name();
-    if (name == "pmjtrace.pairing" || name == "pmjtrace.screenSpace" || name == "pmjtrace.adaptiveRule") continue;
-    old.insert(name, it.attribute());
+  int keys = 0;
+  for (auto dropped = full.begin(); dropped != full.end(); ++dropped) {
+    const std::string name = dropped.name();
+    if (name.rfind("pmjtrace.", 0) != 0) continue;
+    ++keys;
+    Imf::Header without(4, 4);
+    for (auto it = full.begin(); it != full.end(); ++it)
+      if (it.name() != name) without.insert(it.name(), it.attribute());
+    if (name == "pmjtrace.adaptiveThreshold") {  // then it reads as a uniform render
+      EXPECT_FALSE(read_metadata(without).adaptive);
+      continue;
+    }
+    try {
+      read_metadata(without);
+      ADD_FAILURE() << "read without " << name;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
   }
-  const RenderMetadata read = read_metadata(old);
-  EXPECT_EQ(read.layout.pairing, Pairing::shuffled);
-  EXPECT_EQ(read.layout.screen, ScreenSpace::independent);
-  ASSERT_TRUE(read.adaptive);
-  EXPECT_EQ(read.adaptive->rule, "relative");
+  EXPECT_EQ(keys, 20);  // every key but pmjtrace.sampleRanges, which adaptive renders lack
 }
 
 TEST(RenderMetadata, RefusesMissingAndMalformedKeysByName) {
@@ -76,6 +97,12 @@ TEST(RenderMetadata, RefusesMissingAndMalformedKeysByName) {
   }
   header.insert("pmjtrace.pairing", Imf::StringAttribute("naive"));
   header.insert("pmjtrace.seed", Imf::StringAttribute("-3"));
+  EXPECT_THROW(read_metadata(header), std::runtime_error);
+  header.insert("pmjtrace.seed", Imf::StringAttribute("3"));
+  header.insert("pmjtrace.sampleRanges", Imf::StringAttribute("0:16,8"));
+  EXPECT_THROW(read_metadata(header), std::runtime_error);
+  header.insert("pmjtrace.sampleRanges", Imf::StringAttribute("0:16"));
+  header.insert("pmjtrace.maxDepth", Imf::DoubleAttribute(2.5));
   EXPECT_THROW(read_metadata(header), std::runtime_error);
   Imf::Header empty(4, 4);
   try {
