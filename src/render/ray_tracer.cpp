@@ -150,7 +150,7 @@ void RayTracer::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits
   for (size_t first = 0; first < rays.size(); first += N) {
     const int lanes = int(std::min<size_t>(N, rays.size() - first));
     typename Packet<N>::RayHit packet;
-    int valid[N];
+    alignas(4 * N) int valid[N];  // Embree loads the mask as one vector: aligned to its width
     for (int i = 0; i < N; ++i) {
       // Lanes past the last ray are filled too, so that Embree reads defined values there.
       const int v = fill_lane(packet.ray, i, i < lanes ? rays[first + i] : idle_lane);
@@ -176,7 +176,7 @@ void RayTracer::occluded_packets(std::span<const Ray> rays, std::span<uint8_t> b
   for (size_t first = 0; first < rays.size(); first += N) {
     const int lanes = int(std::min<size_t>(N, rays.size() - first));
     typename Packet<N>::Ray packet;
-    int valid[N];
+    alignas(4 * N) int valid[N];  // Embree loads the mask as one vector: aligned to its width
     for (int i = 0; i < N; ++i) {
       const int v = fill_lane(packet, i, i < lanes ? rays[first + i] : idle_lane);
       valid[i] = i < lanes ? v : 0;
