@@ -18,6 +18,10 @@ add_compile_options(-ffp-contract=off)
 # A shared library nothing calls into is not loaded (OpenImageIO costs ~0.18 s at start).
 add_link_options(-Wl,--as-needed)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The libraries also go into the Python module, a shared object: position-independent code,
+# without the interposable calls between its own functions that -fPIC would otherwise keep.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 # Instrumented builds, each configured in a tree of its own by the tests that use it:
 #   PMJTRACE_SANITIZE  AddressSanitizer and UndefinedBehaviorSanitizer over everything
@@ -28,10 +32,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # stacks readable and the tests fast enough; it comes after the build type's -O.
 option(PMJTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMJTRACE_FUZZ "Build the scene loader's libFuzzer target (clang; with ASan and UBSan)" OFF)
+# The Python module (src/python/), not in the instrumented trees: a sanitized module would
+# need the sanitizer's runtime preloaded into the interpreter.
+option(PMJTRACE_PYTHON "Build the Python module" ON)
 if(PMJTRACE_SANITIZE AND PMJTRACE_FUZZ)
   message(FATAL_ERROR "PMJTRACE_SANITIZE and PMJTRACE_FUZZ are separate trees: set one")
 endif()
 if(PMJTRACE_SANITIZE OR PMJTRACE_FUZZ)
+  set(PMJTRACE_PYTHON OFF)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
                       -O1 -g)
   add_link_options(-fsanitize=address,undefined)
@@ -56,6 +64,16 @@ find_package(OpenImageIO 2.4 REQUIRED)  # its config needs openimageio-tools ins
 get_target_property(oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER oiio_includes EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${oiio_includes}")
+
+if(PMJTRACE_PYTHON)
+  # Debian's interpreter, which the scripts use too, unless the caller (scikit-build-core in
+  # a virtual environment) names another.
+  if(NOT DEFINED Python3_EXECUTABLE AND NOT SKBUILD AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+endif()
 
 add_subdirectory(samplers)
 add_subdirectory(src)

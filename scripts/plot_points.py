@@ -27,9 +27,8 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
-from plot_support import pmjtrace_table, save_png_atomically  # noqa: E402
-from script_support import (SEQUENCES_EPILOG, Failure, add_pmjtrace_argument,  # noqa: E402
-                            add_seed_argument, int_at_least)
+from plot_support import save_png_atomically  # noqa: E402
+from script_support import SEQUENCES_EPILOG, Failure, add_seed_argument, int_at_least, pmjtrace_module  # noqa: E402
 
 PREFIXES = (4, 16, 64, 256, 1024)
 COUNT = PREFIXES[-1]
@@ -43,17 +42,16 @@ MID_RADII = (9, 24)
 MAX_STRIP_TICKS = 64
 
 
-def load_patterns(binary, sequence, seed, patterns):
-    """Returns an array (patterns, COUNT, 3) of x, y, class."""
-    # One call serves both rows: pattern 0 is the one the prefixes show.
-    # Blank lines between patterns are skipped, so the patterns just follow each other.
-    table = pmjtrace_table(binary, ["points", "--sequence", sequence, "--count", str(COUNT),
-                                    "--seed", str(seed), "--patterns", str(patterns),
-                                    "--classes"])
-    if table.shape != (patterns * COUNT, 3):
-        raise Failure(f"pmjtrace points printed {table.shape[0]} rows of {table.shape[1]} "
-                      f"columns, expected {patterns * COUNT} of 3")
-    return table.reshape(patterns, COUNT, 3)
+def load_patterns(sequence, seed, patterns):
+    """Returns an array (patterns, COUNT, 3) of x, y, class: the patterns of domains 0, 1, ...
+    (pattern 0 is the one the prefixes show)."""
+    pmjtrace = pmjtrace_module()
+    try:
+        return np.stack([np.column_stack([pmjtrace.points(sequence, COUNT, seed=seed, domain=d),
+                                          pmjtrace.classes(sequence, COUNT, seed=seed, domain=d)])
+                         for d in range(patterns)])
+    except ValueError as e:
+        raise Failure(str(e))
 
 
 def power_spectrum(points):
@@ -111,8 +109,8 @@ def draw_prefix(ax, points, n):
     ax.set_title(f"n = {n}", fontsize=10)
 
 
-def plot(binary, sequence, seed, patterns, out_path):
-    points = load_patterns(binary, sequence, seed, patterns)
+def plot(sequence, seed, patterns, out_path):
+    points = load_patterns(sequence, seed, patterns)
     power = power_spectrum(points[:, :, :2])
     radii, radial = radial_average(power)
     lo, hi = LOW_RADII
@@ -162,7 +160,7 @@ def plot(binary, sequence, seed, patterns, out_path):
     print(f"wrote {out_path}", file=sys.stderr)
 
 
-def compare(binary, sequences, seed, patterns, out_path):
+def compare(sequences, seed, patterns, out_path):
     fig, ax = plt.subplots(figsize=(9, 5.5), layout="constrained")
     lo, hi = LOW_RADII
     ax.axvspan(lo - 0.5, hi + 0.5, color="0.92", zorder=0, label=f"low: radii {lo}..{hi}")
@@ -175,7 +173,7 @@ def compare(binary, sequences, seed, patterns, out_path):
     print(f"{'sequence':<12} {'low':>10} {'mid':>10}")
     lowest = 1.0
     for sequence in sequences:
-        radii, radial = radial_average(power_spectrum(load_patterns(binary, sequence, seed, patterns)[:, :, :2]))
+        radii, radial = radial_average(power_spectrum(load_patterns(sequence, seed, patterns)[:, :, :2]))
         energy, mid = band_energy(radii, radial), band_energy(radii, radial, MID_RADII)
         lowest = min(lowest, radial.min())
         print(f"{sequence:<12} {energy:>10.4g} {mid:>10.4g}")
@@ -207,15 +205,14 @@ def main():
                         help="independent patterns averaged in the spectrum (default: 64)")
     parser.add_argument("-o", "--output",
                         help="PNG path (default: points_<sequence>.png, or spectra.png with --compare)")
-    add_pmjtrace_argument(parser)
     args = parser.parse_args()
 
     try:
         if args.compare:
-            compare(args.pmjtrace, args.compare, args.seed, args.spectrum_seeds,
+            compare(args.compare, args.seed, args.spectrum_seeds,
                     Path(args.output or "spectra.png"))
         else:
-            plot(args.pmjtrace, args.sequence, args.seed, args.spectrum_seeds,
+            plot(args.sequence, args.seed, args.spectrum_seeds,
                  Path(args.output or f"points_{args.sequence}.png"))
     except Failure as e:
         sys.exit(f"{parser.prog}: error: {e}")

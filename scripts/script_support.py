@@ -1,7 +1,7 @@
 """Helpers shared by the scripts in this folder and the tests that run pmjtrace on references.
 
 One-line errors (Failure), atomic file writes, the arguments several scripts take, running
-the pmjtrace binary, and `pmjtrace compare` on a reference (tests/references/). The scripts
+the pmjtrace binary or importing its Python module, and `pmjtrace compare` on a reference (tests/references/). The scripts
 import this as a plain module: Python puts a script's own folder first on sys.path, whether
 the script is executed directly or run as `python3 path/to/script.py`; the tests put this
 folder on sys.path themselves.
@@ -51,6 +51,19 @@ def run_pmjtrace(binary, args, cwd=None):
     """Runs pmjtrace with args (in cwd if given) and returns its stdout; Failure if it cannot
     run or fails."""
     return _run(binary, args, cwd, exits=(0,)).stdout
+
+
+def pmjtrace_module():
+    """The Python module pmjtrace of this repository's build (build/python, ahead of any
+    other on the path); Failure if it is not built."""
+    folder = str(REPOSITORY / "build" / "python")
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
+    try:
+        import pmjtrace
+    except ImportError as e:
+        raise Failure(f"cannot import the module pmjtrace: {e} (build it with scripts/setup.sh)")
+    return pmjtrace
 
 
 def check_image(binary, image, reference, arguments=()):

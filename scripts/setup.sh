@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev libcli11-dev
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libtinygltf-dev libglm-dev libhwy-dev
-  python3 python3-numpy python3-matplotlib python3-distributed
+  python3 python3-dev python3-numpy python3-matplotlib python3-distributed python3-pytest pybind11-dev
   clang libclang-rt-dev llvm
 )
 
@@ -35,3 +35,11 @@ fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}"
 cmake --build build
+
+# `python3 -c "import pmjtrace"` finds the module the build put in build/python: a .pth file
+# in the user's site-packages names that folder (docs/python.md; `pip install .` is the other
+# way, into a virtual environment).
+site_packages=$(/usr/bin/python3 -m site --user-site)
+mkdir -p "$site_packages"
+echo "$PWD/build/python" > "$site_packages/pmjtrace.pth"
+echo "setup: python3 imports pmjtrace from $PWD/build/python (through $site_packages/pmjtrace.pth)"

@@ -56,6 +56,7 @@ target_link_libraries(pmjtrace_bench PUBLIC pmjtrace_render)
 add_library(pmjtrace_cli STATIC
   cli/bench.cpp
   cli/bench_render.cpp
+  cli/commands.cpp
   cli/compare.cpp
   cli/integrate.cpp
   cli/merge.cpp
@@ -69,3 +70,16 @@ target_link_libraries(pmjtrace_cli PUBLIC pmjtrace_analysis pmjtrace_bench CLI11
 
 add_executable(pmjtrace main.cpp)
 target_link_libraries(pmjtrace PRIVATE pmjtrace_cli)
+
+# The Python module: build/python/pmjtrace/ holds the package (__init__.py and the compiled
+# _pmjtrace), which scripts/setup.sh puts on the user's Python path; `pip install .`
+# installs the same two files (pyproject.toml).
+if(PMJTRACE_PYTHON)
+  pybind11_add_module(_pmjtrace NO_EXTRAS python/module.cpp)  # no LTO: the libraries it links have none
+  target_link_libraries(_pmjtrace PRIVATE pmjtrace_cli)
+  set(package_dir ${CMAKE_BINARY_DIR}/python/pmjtrace)
+  set_target_properties(_pmjtrace PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+  configure_file(python/pmjtrace/__init__.py ${package_dir}/__init__.py COPYONLY)
+  install(TARGETS _pmjtrace LIBRARY DESTINATION pmjtrace)
+  install(FILES python/pmjtrace/__init__.py DESTINATION pmjtrace)
+endif()

@@ -7,15 +7,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"pmjtrace: a path tracer driven by progressive sample sequences"};
-  app.require_subcommand(1);
-  pmj::add_points_command(app);
-  pmj::add_integrate_command(app);
-  pmj::add_bench_command(app);
-  pmj::add_bench_render_command(app);
-  pmj::add_render_command(app);
-  pmj::add_compare_command(app);
-  pmj::add_reference_commands(app);
-  pmj::add_merge_command(app);
+  pmj::add_all_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

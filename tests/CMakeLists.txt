@@ -4,12 +4,14 @@
 #                their variance
 #   end_to_end   the command line and the scripts, run on the built binary
 #   cluster      scripts/farm.py on a real Dask scheduler and workers on this machine
+#   python       the Python module under pytest
 # Shared test helpers are in support/, included as "support/NAME.h".
 include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(statistical)
 add_subdirectory(end_to_end)
 add_subdirectory(cluster)
+add_subdirectory(python)
 # Sanitizers and fuzzing (labels sanitize and fuzz): the normal tree's tests build and run an
 # instrumented tree each (build/sanitize, build/fuzz); those trees add neither test again.
 if(NOT PMJTRACE_SANITIZE AND NOT PMJTRACE_FUZZ)

@@ -57,6 +57,7 @@ struct RenderOptions {
   std::string png_spp;
   bool even_odd_classes = false;
   std::optional<SampleRange> range;  // --sample-range; the whole of [0, --spp) without it
+  PassObserver observer;             // not an option: the caller's, if any
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false, gave_pairing = false,
        gave_screen_space = false, gave_adaptive_rule = false, gave_intersection = false, gave_max_depth = false,
@@ -254,6 +255,7 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
     if (const uint32_t now = most_samples(); now > first) ranges.push_back({first, now - first});
     return *disjoint_union(ranges);  // the new range starts where the held ones end
   };
+  interrupted = false;  // a process may render more than once (the Python module)
   std::signal(SIGINT, on_interrupt);
   const bool terminal = isatty(fileno(stderr));
   const double pixels = double(film.width) * film.height;
@@ -322,7 +324,9 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
     if (seconds - saved_at >= 10 * save_seconds) save(seconds);
     double rate = double(samples) / seconds;
     const uint32_t total = end - (adaptive ? 0 : base);
-    report_progress(terminal, pass + 1, done, total, rate, (total - done) * pixels / rate, converged);
+    const double eta = (total - done) * pixels / rate;
+    report_progress(terminal, pass + 1, done, total, rate, eta, converged);
+    if (o.observer && !o.observer({pass + 1, done, total, rate, eta, converged})) break;
     if (o.time_limit > 0 && seconds >= o.time_limit) break;
   }
   if (unsaved) save(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -390,8 +394,9 @@ void run_render(RenderOptions o) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app) {
+void add_render_command(CLI::App& app, PassObserver observer) {
   auto o = std::make_shared<RenderOptions>();
+  o->observer = std::move(observer);
   auto* cmd = app.add_subcommand("render", "Render a glTF scene progressively into a multi-layer EXR");
   cmd->add_option("scene", o->scene, "glTF scene (.gltf or .glb); default: the shipped Cornell box")
       ->capture_default_str();

@@ -139,7 +139,13 @@ RenderFile read_exr_state(const std::string& path) {
     for (size_t k = 0; k < planes.names.size(); ++k)
       if (!header.channels().findChannel(planes.names[k]))
         throw std::runtime_error("no channel '" + planes.names[k] + "': not written by pmjtrace render");
-    file.setFrameBuffer(frame_buffer(planes, width));
+    std::vector<float> error;
+    Imf::FrameBuffer frame = frame_buffer(planes, width);
+    if (header.channels().findChannel("error")) {
+      error.resize(film.pixels.size());
+      frame.insert("error", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(error.data()), 4, size_t(4) * width));
+    }
+    file.setFrameBuffer(frame);
     file.readPixels(0, height - 1);
     size_t state = 0;  // the first state channel
     while (planes.names[state].rfind("state.", 0) != 0) ++state;
@@ -153,7 +159,7 @@ RenderFile read_exr_state(const std::string& path) {
       for (auto& sum : p.sum_squares.channel) sum = get_words<PixelSums::square_fraction_bits>(planes, k, i);
       p.next = planes.data[k++][i];
     }
-    return {std::move(film), read_metadata(header)};
+    return {std::move(film), read_metadata(header), std::move(error)};
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read the render state: " + e.what());
   }

@@ -30,6 +30,7 @@ void write_exr(const std::string& path, const Film& film, const RenderMetadata& 
 struct RenderFile {
   Film film;
   RenderMetadata metadata;
+  std::vector<float> error;  // the layer `error`, where the file has it (adaptive renders)
 };
 
 // The film and the metadata of a file written by write_exr; throws std::runtime_error

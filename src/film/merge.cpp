@@ -81,7 +81,7 @@ RenderFile merge_renders(const std::vector<NamedRender>& inputs) {
                              format_sample_ranges({shared}) + " (pmjtrace.sampleRanges): the ranges overlap");
   }
   RenderFile merged{Film(inputs.front().render.film.width, inputs.front().render.film.height),
-                    inputs.front().render.metadata};
+                    inputs.front().render.metadata, {}};
   merged.metadata.render_seconds = 0;
   for (const NamedRender& input : inputs) {
     merged.metadata.render_seconds += input.render.metadata.render_seconds;

@@ -1,16 +1,15 @@
 set(data ${PROJECT_SOURCE_DIR}/tests/data)
 
-# The plotting scripts run on the built binary (they need Debian's numpy and matplotlib).
+# The plotting scripts run on the built binary, plot_points.py on the Python module in build/python
+# (they need Debian's numpy and matplotlib).
 add_test(NAME scripts.plot_convergence
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_convergence.py --function fulldisk
           --sequences random,pmj02 --count 256 --trials 16 --pmjtrace $<TARGET_FILE:pmjtrace>
           -o ${CMAKE_CURRENT_BINARY_DIR}/convergence_fulldisk.png)
 add_test(NAME scripts.plot_points
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --sequence pmj02 --spectrum-seeds 4
-          --pmjtrace $<TARGET_FILE:pmjtrace> -o ${CMAKE_CURRENT_BINARY_DIR}/points_pmj02.png)
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --sequence pmj02 --spectrum-seeds 4 -o ${CMAKE_CURRENT_BINARY_DIR}/points_pmj02.png)
 add_test(NAME scripts.plot_spectra
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --compare pmj02,pmj02bn,pjbn --spectrum-seeds 4
-          --pmjtrace $<TARGET_FILE:pmjtrace> -o ${CMAKE_CURRENT_BINARY_DIR}/spectra.png)
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_points.py --compare pmj02,pmj02bn,pjbn --spectrum-seeds 4 -o ${CMAKE_CURRENT_BINARY_DIR}/spectra.png)
 add_test(NAME scripts.plot_compare
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_compare.py ${data}/compare-sample.csv -o ${CMAKE_CURRENT_BINARY_DIR})
 

@@ -186,7 +186,7 @@ TEST(MergedRanges, EqualOneRenderBitForBit) {
     const Sequence sequence = make_sequence(name, 3);
     const SampleLayout layout{PixelSampling::box, default_pairing(sequence), ScreenSpace::independent};
     auto render = [&](SampleRange range) {
-      RenderFile file{Film(8, 6), {}};
+      RenderFile file{Film(8, 6), {}, {}};
       for (PixelSums& p : file.film.pixels) p.next = range.start;
       render_pass(s.view(), sequence, settings, file.film, range.count, layout);
       file.metadata.ranges = {range};
