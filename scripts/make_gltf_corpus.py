@@ -608,8 +608,8 @@ def samplers(out):
 
 
 def scenes(out):
-    """Two scenes, "scene": 1. Scene 0 has no light (a loader that took it would refuse the
-    file); scene 1 is the usual one."""
+    """Two scenes, "scene": 1. Scene 0 has no light (a loader that took it would warn that it
+    lights it with the default environment); scene 1 is the usual one."""
     s = Scene(GENERATOR, "scenes")
     camera = add_camera(s)
     light = add_light(s)

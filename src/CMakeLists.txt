@@ -26,6 +26,10 @@ target_link_libraries(pmjtrace_film PUBLIC pmjtrace_sampling OpenEXR::OpenEXR gl
 # The renderer: scene loading, lights, the integrator, passes, adaptive sampling.
 add_library(pmjtrace_render STATIC
   render/adaptive.cpp
+  render/distribution.cpp
+  render/environment.cpp
+  render/environment_file.cpp
+  render/environment_light.cpp
   render/gltf_file.cpp
   render/gltf_scene.cpp
   render/image_decoding.cpp
@@ -33,6 +37,7 @@ add_library(pmjtrace_render STATIC
   render/ray_tracer.cpp
   render/renderer.cpp
   render/scatter.cpp
+  render/scene_lighting.cpp
   render/texture.cpp)
 target_link_libraries(pmjtrace_render PUBLIC pmjtrace_film embree TinyGLTF::TinyGLTF TBB::tbb PRIVATE hwy::hwy)
 

@@ -134,7 +134,7 @@ class Experiment {
  public:
   explicit Experiment(const CompareSettings& o)
       : o_(o), spp_(o.spp), reference_(read_reference(o.reference, reference_rmse_)),
-        width_(reference_.spec().width), height_(reference_.spec().height), scene_(load(o.scene)),
+        width_(reference_.spec().width), height_(reference_.spec().height), scene_(load(o.scene, o.lighting)),
         tracer_(scene_, o.intersection), lights_(scene_), view_{scene_, tracer_, lights_},
         path_{o.max_depth, o.roulette_depth, LightStrategy::mis} {
     std::sort(spp_.begin(), spp_.end());
@@ -203,11 +203,12 @@ class Experiment {
   }
 
  private:
-  static Scene load(const std::string& path) {
+  static Scene load(const std::string& path, const LightingOptions& lighting) {
     SceneLoadOptions load_options;
     load_options.decode_image = decode_image_with_oiio;
     std::vector<std::string> warnings;
     Scene scene = load_gltf_scene(path, load_options, warnings);
+    light_scene(scene, lighting, warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "pmjtrace: warning: %s\n", w.c_str());
     return scene;
   }

@@ -11,6 +11,7 @@
 
 #include "render/adaptive.h"
 #include "render/ray_tracer.h"
+#include "render/scene_lighting.h"
 #include "sampling/sample_layout.h"
 
 namespace pmj {
@@ -29,6 +30,7 @@ struct CompareSettings {
   uint32_t min_spp = 16;
   std::optional<int> adaptive_pool;  // empty: the rule's default_pool_radius
   AdaptiveRule adaptive_rule = AdaptiveRule::relative;
+  LightingOptions lighting;
 };
 
 inline constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();

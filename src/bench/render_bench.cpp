@@ -18,6 +18,7 @@
 #include "render/camera_rays.h"
 #include "render/gltf_scene.h"
 #include "render/path_vertex.h"
+#include "render/scene_lighting.h"
 #include "render/renderer.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
@@ -105,10 +106,13 @@ std::vector<Ray> diffuse_rays(const std::vector<PathVertex>& hits, SplitMix64& r
 std::vector<Ray> light_rays(const Lights& lights, const std::vector<PathVertex>& hits, SplitMix64& rng) {
   std::vector<Ray> rays;
   for (const PathVertex& v : hits) {
-    LightSample light = lights.sample(to_unit_float(rng.next_u32()), uniform_point(rng), v.p);
-    glm::vec3 wi = glm::normalize(light.position - v.p);
-    if (glm::dot(light.normal, wi) >= 0 || glm::dot(v.facing, wi) <= 0) continue;
-    const ShadowRay s = shadow_ray(v, wi, light.position);
+    const LightSample light = lights.sample(to_unit_float(rng.next_u32()), uniform_point(rng), v.p);
+    if (!(light.pdf > 0) || glm::dot(v.facing, light.wi) <= 0) continue;
+    if (light.infinite) {
+      rays.push_back({leaving(v, light.wi), light.wi, std::numeric_limits<float>::infinity(), 0.0f});
+      continue;
+    }
+    const ShadowRay s = shadow_ray(v, light.wi, light.position);
     rays.push_back({s.origin, s.direction, s.t_max, 0.0f});
   }
   return rays;
@@ -251,6 +255,7 @@ void run_render_bench(const RenderBenchOptions& o) {
                         o.seconds};
   std::vector<std::string> warnings;
   Scene scene = load_gltf_scene(o.scene, {}, warnings);
+  light_scene(scene, {}, warnings);
   for (const auto& w : warnings) std::fprintf(stderr, "pmjtrace: warning: %s\n", w.c_str());
   Lights lights(scene);
   if (lights.empty()) throw std::runtime_error("bench-render: the scene has no emitters");

@@ -103,6 +103,7 @@ void add_compare_command(CLI::App& app) {
       ->check(finite_range(1e-9, 1e9));
   add_adaptive_options(*cmd, s.min_spp, s.adaptive_pool, o->adaptive_rule);
   add_intersection_option(*cmd, o->intersection);
+  add_lighting_options(*cmd, s.lighting);
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] {
     CompareSettings settings = o->settings;

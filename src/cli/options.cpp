@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <regex>
 
@@ -100,6 +101,34 @@ void add_intersection_option(CLI::App& command, std::string& intersection) {
                      "slips between triangles that share an edge, at some cost in speed)")
       ->check(CLI::IsMember(names_of(all_intersections, intersection_name)))
       ->capture_default_str();
+}
+
+void add_lighting_options(CLI::App& command, LightingOptions& lighting) {
+  auto* env = command.add_option("--env", lighting.environment_file,
+                                 "Environment map lighting the scene from afar: an equirectangular EXR or HDR, its "
+                                 "top row up (+y), its centre toward -z");
+  command.add_option("--env-rotate", lighting.environment_rotate, "Turn the environment about +y, in degrees")
+      ->check(finite_range(-1e6, 1e6));
+  command.add_option("--env-scale", lighting.environment_scale, "Multiply the environment's radiance")
+      ->check(finite_range(0.0, 1e30));
+  command
+      .add_option_function<std::string>(
+          "--env-constant",
+          [&lighting](const std::string& text) {
+            glm::vec3 c;
+            char end;
+            if (std::sscanf(text.c_str(), "%f,%f,%f%c", &c.x, &c.y, &c.z, &end) != 3 || !std::isfinite(c.x) ||
+                !std::isfinite(c.y) || !std::isfinite(c.z) || c.x < 0 || c.y < 0 || c.z < 0)
+              throw CLI::ValidationError("--env-constant",
+                                         "expected R,G,B, three finite non-negative radiances, got '" + text + "'");
+            lighting.environment_constant = c;
+          },
+          "A constant environment of radiance R,G,B")
+      ->excludes(env);
+  command.add_flag_callback(
+      "--no-default-light", [&lighting] { lighting.default_light = false; },
+      "Refuse a scene that has no light of its own and no --env, instead of lighting it with a constant white "
+      "environment");
 }
 
 CLI::Validator finite_range(double min, double max) {

@@ -57,6 +57,7 @@ struct RenderOptions {
   std::string png_spp;
   bool even_odd_classes = false;
   std::optional<SampleRange> range;  // --sample-range; the whole of [0, --spp) without it
+  LightingOptions lighting;
   PassObserver observer;             // not an option: the caller's, if any
   // Which options the user gave, for checking them against a resumed file.
   bool gave_sequence = false, gave_seed = false, gave_resolution = false, gave_output = false, gave_pairing = false,
@@ -194,6 +195,7 @@ Scene load_scene(const RenderOptions& o) {
   };
   try {
     Scene scene = load_gltf_scene(o.scene, load_options, warnings);
+    light_scene(scene, o.lighting, warnings);
     print_warnings();
     return scene;
   } catch (const SceneError&) {
@@ -271,6 +273,7 @@ void render_progressively(const RenderOptions& o, const SceneView& view, const S
                         .scene = o.scene,
                         .scene_hash = view.scene.content_hash,
                         .camera = o.camera,
+                        .environment = environment_description(view.scene),
                         .layout = sample_layout(o),
                         .spp = double(most_samples()),
                         .render_seconds = seconds_before + seconds,
@@ -358,6 +361,9 @@ void run_render(RenderOptions o) {
       throw std::runtime_error(o.scene + ": its files differ from those " + o.resume +
                                " was rendered from (pmjtrace.sceneHash " + stored.scene_hash + ", now " +
                                scene.content_hash + ")");
+    if (const std::string environment = environment_description(scene); environment != stored.environment)
+      throw std::runtime_error("the scene is lit by the environment '" + environment + "', " + o.resume +
+                               " by '" + stored.environment + "' (pmjtrace.environment): give the same --env options");
     if (scene.shutter_open != stored.shutter_open || scene.shutter_close != stored.shutter_close)
       throw std::runtime_error("--shutter " + o.shutter + " differs from the " +
                                shutter_text(stored.shutter_open, stored.shutter_close) + " stored in " + o.resume);
@@ -438,6 +444,7 @@ void add_render_command(CLI::App& app, PassObserver observer) {
       ->check(CLI::IsMember(names_of(all_screen_spaces, screen_space_name)))
       ->capture_default_str();
   add_intersection_option(*cmd, o->intersection);
+  add_lighting_options(*cmd, o->lighting);
   cmd->add_option("--adaptive", o->adaptive,
                   "Adaptive sampling: pixels stop once their error estimate (the two sample classes' difference "
                   "over the square root of brightness, as Cycles' noise threshold below 1) falls below this")

@@ -31,6 +31,7 @@ void check_same_image(const NamedRender& first, const NamedRender& other) {
   differ("the image size", std::to_string(fa.width) + "x" + std::to_string(fa.height),
          std::to_string(fb.width) + "x" + std::to_string(fb.height));
   differ("pmjtrace.camera", a.camera, b.camera);
+  differ("pmjtrace.environment", a.environment, b.environment);
   differ("pmjtrace.shutterOpen", number(a.shutter_open), number(b.shutter_open));
   differ("pmjtrace.shutterClose", number(a.shutter_close), number(b.shutter_close));
   differ("pmjtrace.intersection", a.intersection, b.intersection);

@@ -19,6 +19,7 @@ constexpr const char* seed = "pmjtrace.seed";
 constexpr const char* scene = "pmjtrace.scene";
 constexpr const char* scene_hash = "pmjtrace.sceneHash";
 constexpr const char* camera = "pmjtrace.camera";
+constexpr const char* environment = "pmjtrace.environment";
 constexpr const char* pixel_sampling = "pmjtrace.pixelSampling";
 constexpr const char* pairing = "pmjtrace.pairing";
 constexpr const char* screen_space = "pmjtrace.screenSpace";
@@ -103,6 +104,7 @@ void write_metadata(const RenderMetadata& m, Imf::Header& header) {
   put(header, key::scene, m.scene);
   put(header, key::scene_hash, m.scene_hash);
   put(header, key::camera, m.camera);
+  put(header, key::environment, m.environment);
   put(header, key::pixel_sampling, pixel_sampling_name(m.layout.pixel));
   put(header, key::pairing, pairing_name(m.layout.pairing));
   put(header, key::screen_space, screen_space_name(m.layout.screen));
@@ -131,6 +133,7 @@ RenderMetadata read_metadata(const Imf::Header& header) {
   m.scene = r.required_text(key::scene);
   m.scene_hash = r.required_text(key::scene_hash);
   m.camera = r.required_text(key::camera);
+  m.environment = r.required_text(key::environment);
   m.layout.pixel = r.parsed(key::pixel_sampling, parse_pixel_sampling);
   m.layout.pairing = r.parsed(key::pairing, parse_pairing);
   m.layout.screen = r.parsed(key::screen_space, parse_screen_space);

@@ -19,6 +19,7 @@ struct RenderMetadata {
   std::string scene;           // pmjtrace.scene: the file as given
   std::string scene_hash;      // pmjtrace.sceneHash: of the scene's files' bytes (render/gltf_file.h)
   std::string camera;          // pmjtrace.camera: --camera as given (empty: the scene's first)
+  std::string environment = "none";  // pmjtrace.environment: render/scene_lighting.h's description
   SampleLayout layout;         // pmjtrace.pixelSampling, .pairing, .screenSpace
   double spp = 0;              // pmjtrace.spp: the most samples any pixel holds
   double render_seconds = 0;   // pmjtrace.renderTimeSeconds, over every resumed run

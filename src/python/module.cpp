@@ -199,7 +199,8 @@ void run(std::vector<std::string> args, const py::object& progress) {
 py::dict metadata_dict(const RenderMetadata& m) {
   py::dict d;
   d["sequence"] = m.sequence, d["seed"] = m.seed, d["scene"] = m.scene, d["scene_hash"] = m.scene_hash;
-  d["camera"] = m.camera, d["pixel_sampling"] = std::string(pixel_sampling_name(m.layout.pixel));
+  d["camera"] = m.camera, d["environment"] = m.environment;
+  d["pixel_sampling"] = std::string(pixel_sampling_name(m.layout.pixel));
   d["pairing"] = std::string(pairing_name(m.layout.pairing));
   d["screen_space"] = std::string(screen_space_name(m.layout.screen));
   d["spp"] = m.spp, d["render_seconds"] = m.render_seconds;

@@ -59,21 +59,6 @@ bool file_exists(const std::string& path, void* user) {
 // No shell expansion of any kind: the path is used as written.
 std::string keep_path(const std::string& path, void*) { return path; }
 
-// The bytes of a regular file of at most max_file_bytes, or an error.
-std::string read_bytes(const std::string& path, std::vector<unsigned char>& out) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return "is a directory, not a file";
-  if (!fs::is_regular_file(path, ec)) return "no such file";
-  const uint64_t size = fs::file_size(path, ec);
-  if (ec) return "cannot read its size: " + ec.message();
-  if (size > max_file_bytes)
-    return std::to_string(size) + " bytes, more than the " + std::to_string(max_file_bytes) + " a file may have";
-  std::ifstream in(path, std::ios::binary);
-  out.resize(size_t(size));
-  if (!in || !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size))) return "cannot read it";
-  return {};
-}
-
 bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto& access = *static_cast<FileAccess*>(user);
   const std::optional<std::string> uri = relative_uri(path, access);
@@ -81,7 +66,7 @@ bool read_file(std::vector<unsigned char>* out, std::string* err, const std::str
     if (err) *err = access.refusal;
     return false;
   }
-  if (std::string error = read_bytes(path, *out); !error.empty()) {
+  if (std::string error = read_file_bytes(path, *out); !error.empty()) {
     if (err) *err = "'" + clipped(path) + "': " + error;
     return false;
   }
@@ -162,7 +147,7 @@ void check_json_depth(std::string_view json, const std::string& path) {
 }
 
 // Extensions whose meaning the renderer models, or can do without when they are optional.
-const std::set<std::string> supported_extensions = {"KHR_materials_emissive_strength"};
+const std::set<std::string> supported_extensions = {"KHR_materials_emissive_strength", "KHR_lights_punctual"};
 
 // Every buffer view inside its buffer, in arithmetic that cannot wrap.
 void check_buffer_views(const tinygltf::Model& model, const std::string& path) {
@@ -206,7 +191,7 @@ std::string clipped_words(const std::string& message, size_t word_limit) {
 
 GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warnings) {
   std::vector<unsigned char> bytes;
-  if (std::string error = read_bytes(path, bytes); !error.empty()) throw SceneError(path + ": " + error);
+  if (std::string error = read_file_bytes(path, bytes); !error.empty()) throw SceneError(path + ": " + error);
   FileAccess access{fs::path(path).parent_path(), {}, {}};
   access.content.append(bytes.data(), bytes.size());
   const bool binary = fs::path(path).extension() == ".glb" || (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0);
@@ -248,6 +233,20 @@ GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warn
                          ", which pmjtrace does not support: ignored, with what falls back on it");
   check_buffer_views(model, path);
   return {std::move(model), access.content.digest()};
+}
+
+std::string read_file_bytes(const std::string& path, std::vector<unsigned char>& out) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return "is a directory, not a file";
+  if (!fs::is_regular_file(path, ec)) return "no such file";
+  const uint64_t size = fs::file_size(path, ec);
+  if (ec) return "cannot read its size: " + ec.message();
+  if (size > max_file_bytes)
+    return std::to_string(size) + " bytes, more than the " + std::to_string(max_file_bytes) + " a file may have";
+  std::ifstream in(path, std::ios::binary);
+  out.resize(size_t(size));
+  if (!in || !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size))) return "cannot read it";
+  return {};
 }
 
 }  // namespace pmj

@@ -31,6 +31,10 @@ struct GltfFile {
 // Throws SceneError naming `path` and what is wrong. `warnings` gains tinygltf's warnings.
 GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warnings);
 
+// The bytes of a regular file of at most max_file_bytes into `out`: "" on success, else why
+// not (no such file, a directory, too large, unreadable).
+std::string read_file_bytes(const std::string& path, std::vector<unsigned char>& out);
+
 // Long texts from a file (a data URI, an unknown name) cut to at most about `limit`
 // characters for a message.
 std::string clipped(const std::string& text, size_t limit = 120);

@@ -31,6 +31,7 @@ class Loader {
     scene.source = path_;
     scene.content_hash = content_hash_;
     load_materials(scene);
+    check_lights();
     int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
     if (model_.scenes.empty()) fail("the file has no scene");
     if (scene_index >= int(model_.scenes.size())) fail("scene " + std::to_string(scene_index) + " does not exist");
@@ -41,9 +42,6 @@ class Loader {
     for (int node : model_.scenes[scene_index].nodes) visit(node, roots, scene, options, 0);
     if (scene.meshes.empty()) fail("the scene has no triangles");
     compute_bounds(scene);
-    bool has_light = false;
-    for (const Mesh& m : scene.meshes) has_light = has_light || scene.materials[m.material].emissive();
-    if (!has_light) fail("the scene has no emissive material on any triangle: nothing to light it");
     if (!camera_found_) {
       if (!options.camera.empty()) fail("no camera named '" + options.camera + "'");
       scene.camera = framing_camera(scene);
@@ -203,7 +201,59 @@ class Loader {
     return c;
   }
 
-  // --- nodes ---
+  // --- lights (KHR_lights_punctual) ---
+
+  // Every light the file defines, checked as the extension defines it, before any node
+  // places one.
+  void check_lights() {
+    for (size_t i = 0; i < model_.lights.size(); ++i) {
+      const auto& light = model_.lights[i];
+      const std::string name = "KHR_lights_punctual light " + std::to_string(i) +
+                               (light.name.empty() ? "" : " '" + clipped(light.name) + "'");
+      PunctualLight out;
+      out.name = light.name.empty() ? "light " + std::to_string(i) : light.name;
+      if (light.type == "point") out.type = PunctualLight::Type::point;
+      else if (light.type == "spot") out.type = PunctualLight::Type::spot;
+      else if (light.type == "directional") out.type = PunctualLight::Type::directional;
+      else fail(name + ": type '" + clipped(light.type) + "' is not point, spot or directional");
+      const glm::vec3 colour = light.color.empty() ? glm::vec3(1.0f) : finite_colour(light.color, name + " color");
+      if (!std::isfinite(light.intensity) || light.intensity < 0) fail(name + ": intensity must be finite and non-negative");
+      out.intensity = colour * float(light.intensity);
+      if (!std::isfinite(out.intensity.x) || !std::isfinite(out.intensity.y) || !std::isfinite(out.intensity.z))
+        fail(name + ": color times intensity is not finite in single precision");
+      if (!std::isfinite(light.range) || light.range < 0) fail(name + ": range must be positive");
+      out.range = float(light.range);
+      if (out.type == PunctualLight::Type::spot) {
+        const double inner = light.spot.innerConeAngle, outer = light.spot.outerConeAngle;
+        if (!(inner >= 0 && inner < outer && outer <= 0.5 * 3.14159265358979323846 + 1e-6))
+          fail(name + ": spot needs 0 <= innerConeAngle < outerConeAngle <= pi/2 (they are " + number(inner) + " and " +
+               number(outer) + ")");
+        out.cos_inner = float(std::cos(inner)), out.cos_outer = float(std::cos(outer));
+      }
+      lights_.push_back(out);
+    }
+  }
+
+  // The light a node's extension names, placed at the node's origin, shining along its -z.
+  void add_light(const tinygltf::Value& extension, const std::vector<glm::mat4>& worlds, const std::string& node_name,
+                 Scene& scene) {
+    const std::string what = node_name + " KHR_lights_punctual";
+    if (!extension.IsObject() || !extension.Has("light") || !extension.Get("light").IsInt())
+      fail(what + ": needs an integer 'light'");
+    const int index = extension.Get("light").GetNumberAsInt();
+    if (index < 0 || size_t(index) >= lights_.size()) fail(what + ": light " + std::to_string(index) + " does not exist");
+    PunctualLight light = lights_[size_t(index)];
+    const bool moving = std::any_of(worlds.begin(), worlds.end(), [&](const glm::mat4& w) { return w != worlds[0]; });
+    for (size_t k = 0; k < (moving ? worlds.size() : 1); ++k) {
+      const glm::vec3 position(worlds[k][3]), axis = glm::mat3(worlds[k]) * glm::vec3(0, 0, -1);
+      if (!within_scene_bounds(position))
+        fail(what + ": the light lies beyond the " + number(max_coordinate) + " units rays can reach");
+      if (!(robust_length(axis) > 0)) fail(what + ": the node's transform has a zero scale, which gives the light no direction");
+      light.positions.push_back(position);
+      light.directions.push_back(robust_normalize(axis));
+    }
+    scene.punctual_lights.push_back(std::move(light));
+  }
 
   // --- animation ---
 
@@ -380,6 +430,8 @@ class Loader {
         if (!std::isfinite(glm::value_ptr(worlds[k])[i])) fail(name + ": transform is not finite");
     }
     if (node.mesh >= 0) add_mesh(node.mesh, worlds, name, scene);
+    if (auto light = node.extensions.find("KHR_lights_punctual"); light != node.extensions.end())
+      add_light(light->second, worlds, name, scene);
     if (node.camera >= 0) consider_camera(node, worlds, name, scene, options);
     for (int child : node.children) visit(child, worlds, scene, options, depth + 1);
   }
@@ -723,6 +775,7 @@ class Loader {
 
   std::string path_;
   std::vector<std::string>& warnings_;
+  std::vector<PunctualLight> lights_;  // as the file defines them, not yet placed
   uint64_t scene_vertices_ = 0;
   tinygltf::Model model_;
   std::string content_hash_;

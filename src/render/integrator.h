@@ -1,7 +1,8 @@
-// A unidirectional path tracer for Lambertian surfaces and one-sided Lambertian area
-// lights: next-event estimation and BSDF sampling, combined by multiple importance
-// sampling with the power heuristic (light sampling alone at the last vertex), and Russian
-// roulette past a configurable depth.
+// A unidirectional path tracer for Lambertian surfaces lit by one-sided Lambertian area
+// lights, punctual lights and an environment: next-event estimation and BSDF sampling,
+// combined by multiple importance sampling with the power heuristic (light sampling alone at
+// the last vertex; punctual lights, which no direction finds, by light sampling alone), and
+// Russian roulette past a configurable depth.
 //
 // Paths advance as a wavefront, one segment at a time: the rays of every live path are traced
 // together in Embree's packets, the hits are shaded, their shadow rays traced together, and
@@ -167,8 +168,17 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     size_t scattering = 0;
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const Hit& hit = b.hits_[k];
-      if (!hit.found()) continue;
       auto& path = b.paths_[b.active_[k]];
+      if (!hit.found()) {
+        if (view.scene.environment) {
+          float weight = 1.0f;
+          if (segments > 1 && settings.strategy == LightStrategy::light_only) weight = 0.0f;
+          if (segments > 1 && settings.strategy == LightStrategy::mis)
+            weight = power_heuristic(path.bsdf_pdf, view.lights.pdf_environment(path.direction));
+          path.radiance += weight * path.throughput * view.scene.environment->radiance(path.direction);
+        }
+        continue;
+      }
       const Mesh& mesh = view.scene.meshes[hit.mesh];
       const Material& material = view.scene.materials[mesh.material];
       const PathVertex vertex = path_vertex(mesh, hit, path.direction, path.time);
@@ -223,8 +233,9 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       if (samples_lights) {
         const LightSample light =
             view.lights.sample(b.choices_[k].x, b.light_points_[k], lanes.p[k], b.paths_[b.scattering_paths_[k]].time);
-        lanes.light_position[k] = light.position, lanes.light_normal[k] = light.normal;
-        lanes.light_radiance[k] = light.radiance, lanes.light_pdf_area[k] = light.pdf_area;
+        lanes.light_wi[k] = light.wi, lanes.light_position[k] = light.position;
+        lanes.light_radiance[k] = light.radiance, lanes.light_pdf[k] = light.pdf;
+        lanes.light_delta[k] = light.delta ? -1 : 0, lanes.light_infinite[k] = light.infinite ? -1 : 0;
       }
       if (samples_bsdf) lanes.local_direction[k] = cosine_hemisphere(b.bsdf_points_[k]);
       lanes.choices[k] = b.choices_[k];

@@ -1,7 +1,8 @@
 #include "render/lights.h"
 
 #include <algorithm>
-
+#include <cmath>
+#include <numbers>
 #include <optional>
 
 #include "render/geometry.h"
@@ -11,6 +12,8 @@
 namespace pmj {
 
 namespace {
+
+constexpr double pi = std::numbers::pi;
 
 // Solid angles, in steradians, outside which a triangle is sampled by area. Below the lower
 // (a light some 10 degrees across) area sampling is nearly as good and costs less: on
@@ -52,6 +55,34 @@ size_t find_interval(const double* begin, const double* end, double u) {
   return std::min(size_t(std::upper_bound(begin, end, u) - begin), size_t(end - begin) - 1);
 }
 
+// u rescaled over interval k of `cdf` (which starts at `first`): uniform again, below 1.
+float rescaled(const double* cdf, size_t first, size_t k, float u) {
+  const double low = k > first ? cdf[k - 1] : 0.0;
+  return std::min(float((u - low) / (cdf[k] - low)), 0x1.fffffep-1f);
+}
+
+// The spot's falloff as KHR_lights_punctual gives it: smooth from the inner cone's edge to
+// the outer's, on the cosine of the angle from its axis.
+float spot_falloff(const PunctualLight& light, float cos_axis) {
+  const float scale = 1.0f / std::max(1e-3f, light.cos_inner - light.cos_outer);
+  const float t = std::clamp((cos_axis - light.cos_outer) * scale, 0.0f, 1.0f);
+  return t * t;
+}
+
+double punctual_power(const PunctualLight& light, double scene_radius) {
+  const double lum = luminance(light.intensity);
+  switch (light.type) {
+    case PunctualLight::Type::point: return 4 * pi * lum;
+    case PunctualLight::Type::spot: return 2 * pi * (1 - 0.5 * (light.cos_inner + light.cos_outer)) * lum;
+    case PunctualLight::Type::directional: return pi * scene_radius * scene_radius * lum;
+  }
+  return 0;  // not reached: every case returns
+}
+
+double bounding_radius(const Scene& scene) {
+  return std::max(0.5 * glm::length(glm::dvec3(scene.bounds_max) - glm::dvec3(scene.bounds_min)), 1e-3);
+}
+
 }  // namespace
 
 Lights::Shape::Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2)
@@ -63,43 +94,66 @@ Lights::Shape::Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2)
 }
 
 Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size()) {
-  double total = 0;
-  std::vector<double> power, mesh_power;
+  std::vector<double> source_power, power;  // power: of each triangle, luminance x area
   for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     const Material& material = scene.materials[mesh.material];
     if (!material.emissive()) continue;
     index_of_[m].assign(mesh.triangles.size(), -1);
-    // Luminance (Rec. 709) times area: the triangle's share of the emitted power. A texture
-    // counts with its mean; the choice need not be exact, only its probability known.
+    // A texture counts with its mean: the choice need not be exact, only its probability known.
     glm::vec3 emission = material.emission;
     if (material.emission_texture.texture >= 0) emission *= scene.textures[material.emission_texture.texture].average();
-    double luminance = 0.2126 * emission.x + 0.7152 * emission.y + 0.0722 * emission.z;
+    const double lum = luminance(emission);
     const size_t first = triangles_.size();
     double mesh_total = 0;
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       glm::uvec3 tri = mesh.triangles[t];
       const glm::vec3 p0 = mesh.positions[tri.x];
       const Shape shape{p0, mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0};
-      const float area = shape.area;
-      if (!(area > 0) || !(luminance > 0)) continue;
+      if (!(shape.area > 0) || !(lum > 0)) continue;
       index_of_[m][t] = int(triangles_.size());
       triangles_.push_back({m, t, shape});
-      power.push_back(luminance * area);
+      power.push_back(lum * shape.area);
       mesh_total += power.back();
     }
     if (triangles_.size() == first) continue;
     double running = 0;
     for (size_t k = first; k < triangles_.size(); ++k) triangle_cdf_.push_back((running += power[k]) / mesh_total);
     triangle_cdf_.back() = 1.0;
-    meshes_.push_back({first, triangles_.size()});
-    mesh_power.push_back(mesh_total);
-    total += mesh_total;
+    sources_.push_back({Source::Kind::mesh, first, triangles_.size()});
+    source_power.push_back(pi * mesh_total);
   }
+  const double radius = bounding_radius(scene);
+  for (size_t i = 0; i < scene.punctual_lights.size(); ++i)
+    if (const double p = punctual_power(scene.punctual_lights[i], radius); p > 0) {
+      sources_.push_back({Source::Kind::punctual, i, i + 1});
+      source_power.push_back(p);
+    }
+  if (scene.environment) {
+    environment_.emplace(*scene.environment);
+    if (const double p = pi * radius * radius * environment_->luminance_integral(); p > 0) {
+      sources_.push_back({Source::Kind::environment, 0, 0});
+      source_power.push_back(p);
+    }
+  }
+  double total = 0;
+  for (double p : source_power) total += p;
   double running = 0;
-  for (double p : mesh_power) mesh_cdf_.push_back((running += p) / total);
-  if (!mesh_cdf_.empty()) mesh_cdf_.back() = 1.0;
-  for (double p : power) probability_.push_back(float(p / total));
+  for (double p : source_power) {
+    source_cdf_.push_back((running += p) / total);
+    source_probability_.push_back(float(p / total));
+  }
+  if (!source_cdf_.empty()) source_cdf_.back() = 1.0;
+  probability_.resize(triangles_.size());
+  for (size_t s = 0; s < sources_.size(); ++s) {
+    const Source& source = sources_[s];
+    if (source.kind == Source::Kind::environment) environment_probability_ = source_probability_[s];
+    if (source.kind != Source::Kind::mesh) continue;
+    double mesh_total = 0;
+    for (size_t k = source.first; k < source.end; ++k) mesh_total += power[k];
+    for (size_t k = source.first; k < source.end; ++k)
+      probability_[k] = float(source_power[s] / total * (power[k] / mesh_total));
+  }
 }
 
 // The choice between triangles keeps the areas at shutter open: only its probabilities
@@ -112,18 +166,31 @@ Lights::Shape Lights::shape(const Emitter& e, float time) const {
   return {p0, mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0};
 }
 
-size_t Lights::choose(float choice, float& u) const {
-  const EmissiveMesh& m = meshes_[find_interval(mesh_cdf_.data(), mesh_cdf_.data() + mesh_cdf_.size(), choice)];
-  const double* cdf = triangle_cdf_.data();
-  const size_t k = m.first + find_interval(cdf + m.first, cdf + m.end, u);
-  // u rescaled over the triangle's interval is uniform again, and kept below 1.
-  const double low = k > m.first ? cdf[k - 1] : 0.0;
-  u = std::min(float((u - low) / (cdf[k] - low)), 0x1.fffffep-1f);
-  return k;
+LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
+  const double* cdf = source_cdf_.data();
+  const size_t s = find_interval(cdf, cdf + source_cdf_.size(), choice);
+  const Source& source = sources_[s];
+  switch (source.kind) {
+    case Source::Kind::mesh: {
+      const double* triangles = triangle_cdf_.data();
+      const size_t k = source.first + find_interval(triangles + source.first, triangles + source.end, u.x);
+      u.x = rescaled(triangles, source.first, k, u.x);
+      return sample_triangle(k, u, from, time);
+    }
+    case Source::Kind::punctual:
+      return sample_punctual(scene_.punctual_lights[source.first], source_probability_[s], from, time);
+    case Source::Kind::environment: {
+      const EnvironmentLight::Sample e = environment_->sample(u);
+      LightSample out;
+      out.wi = e.direction, out.position = from + e.direction, out.radiance = e.radiance;
+      out.pdf = environment_probability_ * e.pdf, out.infinite = true;
+      return out;
+    }
+  }
+  return {};  // not reached: every case returns
 }
 
-LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
-  const size_t k = choose(choice, u.x);
+LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float time) const {
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
   const Material& material = scene_.materials[mesh.material];
@@ -131,7 +198,7 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
   const glm::vec3 cross = s.cross(), normal = s.normal;
   glm::vec3 position;
   glm::vec2 b(0.0f);
-  float pdf;
+  float pdf_area;
   if (const auto seen = subtended(s, from)) {
     // The direction meets the triangle's plane at distance t; the density by area is the
     // solid angle's, 1 / area, times |cos| / t^2.
@@ -146,15 +213,48 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
            float(glm::dot(glm::cross(glm::dvec3(s.edge1), r), n) / n2)};
     }
     position = glm::vec3(x);
-    pdf = float(probability_[k] / sphere.area * std::abs(glm::dot(d, glm::dvec3(normal))) / (t * t));
+    pdf_area = float(probability_[k] / sphere.area * std::abs(glm::dot(d, glm::dvec3(normal))) / (t * t));
   } else {
     b = uniform_triangle(u);
     position = s.p0 + b.x * s.edge1 + b.y * s.edge2;
-    pdf = probability_[k] / s.area;
+    pdf_area = probability_[k] / s.area;
   }
-  return {position, normal,
-          surface_colour(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y, material.emission, material.emission_texture),
-          pdf};
+  // The density by solid angle at `from`; only the front face emits.
+  LightSample out;
+  const glm::vec3 to_light = position - from;
+  const float distance2 = glm::dot(to_light, to_light);
+  out.wi = to_light / std::sqrt(distance2);
+  out.position = position;
+  const float cos_light = -glm::dot(normal, out.wi);
+  if (!(cos_light > 0)) return out;
+  out.pdf = pdf_area * distance2 / cos_light;
+  out.radiance = surface_colour(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y, material.emission,
+                                material.emission_texture);
+  return out;
+}
+
+LightSample Lights::sample_punctual(const PunctualLight& light, float probability, glm::vec3 from, float time) const {
+  LightSample out;
+  out.delta = true, out.pdf = probability;
+  if (light.type == PunctualLight::Type::directional) {
+    out.wi = -light.direction(time), out.position = from + out.wi, out.radiance = light.intensity;
+    out.infinite = true;
+    return out;
+  }
+  out.position = light.position(time);
+  const glm::vec3 to_light = out.position - from;
+  const float distance2 = glm::dot(to_light, to_light);
+  if (!(distance2 > 0)) return out.pdf = 0, out;
+  out.wi = to_light / std::sqrt(distance2);
+  float falloff = 1.0f / distance2;
+  // The window KHR_lights_punctual suggests: the light reaches zero at its range, smoothly.
+  if (light.range > 0) {
+    const float r = distance2 / (light.range * light.range);
+    falloff *= std::clamp(1.0f - r * r, 0.0f, 1.0f);
+  }
+  if (light.type == PunctualLight::Type::spot) falloff *= spot_falloff(light, -glm::dot(light.direction(time), out.wi));
+  out.radiance = light.intensity * falloff;
+  return out;
 }
 
 float Lights::pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time) const {
@@ -168,6 +268,10 @@ float Lights::pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::ve
     return float(probability_[k] / seen->area * std::abs(glm::dot(w, n)) / (d2 * std::sqrt(d2)));
   }
   return probability_[k] / s.area;
+}
+
+float Lights::pdf_environment(glm::vec3 direction) const {
+  return environment_ ? environment_probability_ * environment_->pdf(direction) : 0.0f;
 }
 
 }  // namespace pmj

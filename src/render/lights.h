@@ -1,46 +1,55 @@
-// The scene's emitters: every triangle with an emissive material, chosen in proportion to
-// its power. The choice is made in two steps, so that a light's point keeps the
-// stratification of its 2D sample: a separate number picks the emissive mesh, and the
-// sample's own x picks the triangle within it and is then rescaled to place the point (a
-// square light of two triangles is sampled as one square). On the triangle, the point is
-// uniform in the solid angle it subtends from the point being lit (src/render/
-// spherical_triangle.h), which takes the light's cosine and 1/r^2 out of the estimate; where
-// that angle is small (little to gain) or nearly a hemisphere (the map degenerates), the
-// point is uniform by area.
+// The scene's emitters: triangles with an emissive material, KHR_lights_punctual's point,
+// spot and directional lights, and the environment. One is chosen in proportion to its
+// power (area lights: pi x luminance x area; point: 4 pi x luminance of its intensity; spot:
+// that over the solid angle of its cone, up to the middle of its falloff; directional and
+// environment: what crosses the disk of the scene's bounding sphere, pi r^2 x luminance
+// of their irradiance, or of the radiance integrated over the sphere). The choice is made in
+// two steps, so that a light's point keeps the stratification of its 2D sample: a separate
+// number picks the light (an emissive mesh counts as one), and for a mesh the sample's own x
+// picks the triangle within it and is then rescaled to place the point (a square light of
+// two triangles is sampled as one square). On a triangle, the point is uniform in the solid
+// angle it subtends from the point being lit (src/render/spherical_triangle.h), which takes
+// the light's cosine and 1/r^2 out of the estimate; where that angle is small (little to
+// gain) or nearly a hemisphere (the map degenerates), the point is uniform by area. The
+// environment is sampled by its map (render/environment_light.h).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "render/environment_light.h"
 #include "render/scene.h"
 #include "samplers/point.h"
 
 namespace pmj {
 
 struct LightSample {
-  glm::vec3 position;
-  glm::vec3 normal;    // geometric, unit, the emitting (front) side
-  glm::vec3 radiance;
-  float pdf_area;      // with respect to area, including the choice of triangle
+  glm::vec3 wi{0.0f};        // unit, from the lit point toward the light
+  glm::vec3 position{0.0f};  // on a light at a finite distance: where the shadow ray ends
+  glm::vec3 radiance{0.0f};  // arriving along wi; from a point or directional light, the
+                             // irradiance it gives a surface facing it
+  float pdf = 0;             // by solid angle, the choice included; for those lights the
+                             // choice's probability alone; 0: no sample
+  bool delta = false;        // a point or directional light: no other strategy finds it
+  bool infinite = false;     // directional or environment: the shadow ray has no end
 };
 
 class Lights {
  public:
   explicit Lights(const Scene& scene);
 
-  bool empty() const { return triangles_.empty(); }
-  // `choice` picks the emissive mesh, `u` the triangle and the point on it, as seen from
-  // `from`, at normalised shutter time `time`.
+  bool empty() const { return sources_.empty(); }
+  // `choice` picks the light, `u` the point on it, as seen from `from`, at normalised
+  // shutter time `time`.
   LightSample sample(float choice, Point2 u, glm::vec3 from, float time = 0.0f) const;
   // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
   float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
+  // The solid-angle density with which sample() returns the environment in `direction`.
+  float pdf_environment(glm::vec3 direction) const;
 
  private:
-  // Picks an emitter as sample() does and rescales u over its share, which leaves u uniform
-  // again.
-  size_t choose(float choice, float& u) const;
-
   // A triangle as a corner and the edges from it, with what sampling asks of it every time:
   // its unit normal and area, and the sphere about its corners' centroid that holds it.
   struct Shape {
@@ -57,18 +66,28 @@ class Lights {
     // At shutter open, and for good when the mesh is static (sampling then reads no mesh).
     Shape shape;
   };
+  // What the first choice picks: an emissive mesh (its triangles triangles_[first, end)), a
+  // punctual light (scene.punctual_lights[first]) or the environment.
+  struct Source {
+    enum class Kind { mesh, punctual, environment } kind;
+    size_t first, end;
+  };
+
   // The emitter at `time`.
   Shape shape(const Emitter& e, float time) const;
-  struct EmissiveMesh {
-    size_t first, end;  // its triangles: triangles_[first, end)
-  };
+  LightSample sample_triangle(size_t k, Point2 u, glm::vec3 from, float time) const;
+  LightSample sample_punctual(const PunctualLight& light, float probability, glm::vec3 from, float time) const;
+
   const Scene& scene_;
   std::vector<Emitter> triangles_;
   std::vector<double> triangle_cdf_;   // cumulative power within each mesh, ending at 1 in each
-  std::vector<EmissiveMesh> meshes_;
-  std::vector<double> mesh_cdf_;       // cumulative power over the meshes, ending at 1
+  std::vector<Source> sources_;
+  std::vector<double> source_cdf_;     // cumulative power over the sources, ending at 1
+  std::vector<float> source_probability_;
   std::vector<float> probability_;     // of each emitter: of its mesh times its share there
   std::vector<std::vector<int>> index_of_;  // [mesh][triangle] -> emitter, or -1
+  std::optional<EnvironmentLight> environment_;
+  float environment_probability_ = 0;
 };
 
 }  // namespace pmj

@@ -6,6 +6,7 @@
 // test_scatter_kernel.cpp compares them with the scalar formulas.
 #include "render/scatter.h"
 
+#include <limits>
 #include <numbers>
 
 #include "render/ray_tracer.h"
@@ -23,6 +24,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::ScalableTag<float>;
 using V = hn::Vec<D>;
 using M = hn::Mask<D>;
+using DI = hn::RebindToSigned<D>;
 
 struct V3 {
   V x, y, z;
@@ -78,6 +80,7 @@ HWY_INLINE V largest(V a, V b, V c) {
 
 void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
   const D d;
+  const DI di;
   const size_t lanes = hn::Lanes(d);
   const V zero = hn::Zero(d), inv_pi = hn::Set(d, std::numbers::inv_pi_v<float>);
   for (size_t k = 0; k < n; k += lanes) {
@@ -88,26 +91,28 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
     const V3 reflectance = albedo * inv_pi;
 
     if (settings.samples_lights) {
-      const V3 light_p = load3(d, &l.light_position[k]), light_n = load3(d, &l.light_normal[k]);
-      const V3 to_light = light_p - p;
-      const V distance2 = dot(to_light, to_light);
-      const V3 wi = to_light / hn::Sqrt(distance2);
-      const V cos_light = hn::Neg(dot(light_n, wi)), cos_surface = dot(ns, wi);
-      const M casts = hn::And(hn::And(hn::Gt(cos_light, zero), hn::Gt(cos_surface, zero)), hn::Gt(dot(wi, facing), zero));
-      // shadow_ray (path_vertex.h).
+      const V3 light_p = load3(d, &l.light_position[k]), wi = load3(d, &l.light_wi[k]);
+      const V light_pdf = hn::LoadU(d, &l.light_pdf[k]);
+      const M delta = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &l.light_delta[k]), hn::Zero(di)));
+      const M infinite = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &l.light_infinite[k]), hn::Zero(di)));
+      const V cos_surface = dot(ns, wi);
+      const M casts = hn::And(hn::And(hn::Gt(light_pdf, zero), hn::Gt(cos_surface, zero)), hn::Gt(dot(wi, facing), zero));
+      // shadow_ray (path_vertex.h), or toward a light at infinity, without end.
       const V3 origin = offset_origin(d, p, ng, wi, magnitude);
       const V3 shadow = light_p - origin;
       const V length = hn::Sqrt(dot(shadow, shadow));
       store3(d, origin, &l.shadow_origin[k]);
-      store3(d, shadow / length, &l.shadow_direction[k]);
-      hn::StoreU(hn::Mul(length, hn::Set(d, 1.0f - shadow_ray_shortening)), d, &l.shadow_t_max[k]);
-      const V light_pdf = hn::Div(hn::Mul(hn::LoadU(d, &l.light_pdf_area[k]), distance2), cos_light);
-      const V weight = settings.mis_weights ? power_heuristic(light_pdf, hn::Mul(cos_surface, inv_pi)) : hn::Set(d, 1.0f);
+      store3(d, select(infinite, wi, shadow / length), &l.shadow_direction[k]);
+      hn::StoreU(hn::IfThenElse(infinite, hn::Set(d, std::numeric_limits<float>::infinity()),
+                                hn::Mul(length, hn::Set(d, 1.0f - shadow_ray_shortening))),
+                 d, &l.shadow_t_max[k]);
+      const V weight = settings.mis_weights
+                           ? hn::IfThenElse(delta, hn::Set(d, 1.0f), power_heuristic(light_pdf, hn::Mul(cos_surface, inv_pi)))
+                           : hn::Set(d, 1.0f);
       const V3 contribution =
           ((((weight * throughput) * reflectance) * cos_surface) * load3(d, &l.light_radiance[k])) / light_pdf;
       store3(d, contribution, &l.contribution[k]);
-      hn::StoreU(hn::BitCast(hn::RebindToSigned<D>(), hn::VecFromMask(d, casts)), hn::RebindToSigned<D>(),
-                 &l.casts_shadow[k]);
+      hn::StoreU(hn::BitCast(di, hn::VecFromMask(d, casts)), di, &l.casts_shadow[k]);
     }
     if (!settings.samples_bsdf) continue;
 
@@ -129,8 +134,7 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
     hn::StoreU(hn::Mul(cos_surface, inv_pi), d, &l.next_bsdf_pdf[k]);
     store3(d, offset_origin(d, p, ng, wi, magnitude), &l.next_origin[k]);
     store3(d, wi, &l.next_direction[k]);
-    hn::StoreU(hn::BitCast(hn::RebindToSigned<D>(), hn::VecFromMask(d, goes_on)), hn::RebindToSigned<D>(),
-               &l.goes_on[k]);
+    hn::StoreU(hn::BitCast(di, hn::VecFromMask(d, goes_on)), di, &l.goes_on[k]);
   }
 }
 
@@ -150,14 +154,13 @@ constexpr size_t padding = 64 / sizeof(float);
 
 void ScatterLanes::resize(size_t n) {
   const size_t padded = (n + padding - 1) / padding * padding;
-  for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &light_position, &light_normal,
+  for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &light_wi, &light_position,
                   &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,
                   &next_direction, &next_throughput})
     v->resize(padded);
-  for (auto* v : {&magnitude, &light_pdf_area, &shadow_t_max, &next_bsdf_pdf}) v->resize(padded);
+  for (auto* v : {&magnitude, &light_pdf, &shadow_t_max, &next_bsdf_pdf}) v->resize(padded);
   choices.resize(padded);
-  casts_shadow.resize(padded);
-  goes_on.resize(padded);
+  for (auto* v : {&light_delta, &light_infinite, &casts_shadow, &goes_on}) v->resize(padded);
 }
 
 void scatter(const ScatterSettings& settings, ScatterLanes& lanes, size_t n) {

@@ -21,9 +21,11 @@ struct ScatterLanes {
   // The vertex.
   std::vector<glm::vec3> p, ng, facing, shading_normal, albedo, throughput;
   std::vector<float> magnitude;
-  // Its light sample (when lights are sampled).
-  std::vector<glm::vec3> light_position, light_normal, light_radiance;
-  std::vector<float> light_pdf_area;
+  // Its light sample (when lights are sampled), as render/lights.h's LightSample gives it;
+  // the flags are 0 or -1 (every bit set).
+  std::vector<glm::vec3> light_wi, light_position, light_radiance;
+  std::vector<float> light_pdf;
+  std::vector<int32_t> light_delta, light_infinite;
   // Its BSDF direction about +z (cosine_hemisphere of the bsdf dimension's point), and the
   // choices point, whose y decides roulette.
   std::vector<glm::vec3> local_direction;

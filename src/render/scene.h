@@ -1,14 +1,17 @@
-// The renderer's view of a scene: world-space triangles with their materials, the emitters
-// among them, and the camera. Built from glTF by gltf_scene.cpp; nothing here knows glTF.
+// The renderer's view of a scene: world-space triangles with their materials, the lights
+// (emissive triangles, punctual lights, an environment), and the camera. Built from glTF
+// by gltf_scene.cpp; nothing here knows glTF.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "render/environment.h"
 #include "render/texture.h"
 
 namespace pmj {
@@ -26,6 +29,18 @@ struct Material {
   TextureSlot albedo_texture, emission_texture;  // multiply the factors
   bool emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
 };
+
+// Where normalised shutter time `time` falls among `count` >= 2 motion steps spread evenly
+// over the shutter: between step k and k + 1, a fraction f of the way.
+struct MotionStep {
+  size_t k;
+  float f;
+};
+inline MotionStep motion_step(size_t count, float time) {
+  const float x = time * float(count - 1);
+  const size_t k = std::min(size_t(x), count - 2);
+  return {k, x - float(k)};
+}
 
 // One triangle mesh in world space. Normals are optional shading normals, one per vertex;
 // uvs holds the texture coordinate sets the materials use (uvs[set][vertex]).
@@ -52,9 +67,7 @@ struct Mesh {
 
  private:
   static glm::vec3 at_time(const std::vector<std::vector<glm::vec3>>& steps, uint32_t i, float time) {
-    float x = time * float(steps.size() - 1);
-    size_t k = std::min(size_t(x), steps.size() - 2);
-    float f = x - float(k);
+    const auto [k, f] = motion_step(steps.size(), time);
     return (1 - f) * steps[k][i] + f * steps[k + 1][i];
   }
 };
@@ -72,13 +85,36 @@ struct Camera {
   // The frame at normalised shutter time t: interpolated between steps, re-orthonormalised.
   glm::mat4 frame(float time) const {
     if (steps.empty()) return to_world;
-    float x = time * float(steps.size() - 1);
-    size_t k = std::min(size_t(x), steps.size() - 2);
-    float f = x - float(k);
+    const auto [k, f] = motion_step(steps.size(), time);
     glm::mat4 m = (1 - f) * steps[k] + f * steps[k + 1];
     glm::vec3 ex = glm::normalize(glm::vec3(m[0]));
     glm::vec3 ey = glm::normalize(glm::vec3(m[1]) - glm::dot(glm::vec3(m[1]), ex) * ex);
     return glm::mat4(glm::vec4(ex, 0), glm::vec4(ey, 0), glm::vec4(glm::cross(ex, ey), 0), m[3]);
+  }
+};
+
+// A KHR_lights_punctual light, placed by its node: at `positions`, shining along
+// `directions` (the node's -z), one entry each when it does not move, else one per motion
+// step as for meshes.
+struct PunctualLight {
+  enum class Type { point, spot, directional };
+  Type type = Type::point;
+  std::string name;
+  // Colour times intensity, taken as radiometric: W/sr for point and spot lights (the
+  // extension's candela), W/m^2 for directional ones (its lux).
+  glm::vec3 intensity{1.0f};
+  float range = 0;                     // 0: unlimited
+  float cos_inner = 1, cos_outer = 0;  // of the spot's cone angles
+  std::vector<glm::vec3> positions, directions;
+
+  glm::vec3 position(float time) const { return at_time(positions, time); }
+  glm::vec3 direction(float time) const { return glm::normalize(at_time(directions, time)); }
+
+ private:
+  static glm::vec3 at_time(const std::vector<glm::vec3>& steps, float time) {
+    if (steps.size() == 1) return steps[0];
+    const auto [k, f] = motion_step(steps.size(), time);
+    return (1 - f) * steps[k] + f * steps[k + 1];
   }
 };
 
@@ -89,13 +125,23 @@ struct Scene {
   std::vector<Mesh> meshes;
   std::vector<Material> materials;
   std::vector<Texture> textures;
+  std::vector<PunctualLight> punctual_lights;
+  std::optional<Environment> environment;  // none: nothing arrives from far away
   Camera camera;
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};
 
   bool moving() const {
     for (const Mesh& m : meshes)
       if (m.moving()) return true;
+    for (const PunctualLight& l : punctual_lights)
+      if (l.positions.size() > 1) return true;
     return !camera.steps.empty();
+  }
+  // Whether anything emits: an emissive material, a punctual light or an environment.
+  bool lit() const {
+    for (const Mesh& m : meshes)
+      if (materials[m.material].emissive()) return true;
+    return !punctual_lights.empty() || environment.has_value();
   }
 };
 

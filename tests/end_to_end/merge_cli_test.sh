@@ -86,6 +86,7 @@ expect_refusal "pmjtrace.classes is 'even-odd', not the 'sequence'" "$base" "$(o
 expect_refusal "pmjtrace.camera is 'camera', not the ''" "$base" "$(other camera --camera camera)"
 expect_refusal "pmjtrace.shutterClose is '1'" "$base" "$(other shutter --shutter 0,1)"
 expect_refusal "pmjtrace.intersection is 'watertight', not the 'fast'" "$base" "$(other intersection --intersection watertight)"
+expect_refusal "pmjtrace.environment is 'constant 0.5,0.5,0.5', not the 'none'" "$base" "$(other environment --env-constant 0.5,0.5,0.5)"
 # The same scene in another folder is the same scene; a changed byte in its buffer is not.
 mkdir -p "$work/moved" "$work/changed"
 cp "$scene" "${scene%.gltf}.bin" "$work/moved/"

@@ -185,7 +185,15 @@ printf '{"asset": {"version": "2.0"' > "$work/broken.gltf"
 expect_error "broken.gltf: not a valid glTF file" "$work/broken.gltf"
 tr -d '\n' < "$textured" | sed 's/"emissiveFactor": *\[ *1, *1, *1 *\]/"emissiveFactor": [0, 0, 0]/' > "$work/dark.gltf"
 cp "$(dirname "$textured")/half-white.png" "$work/"
-expect_error "dark.gltf: the scene has no emissive material" "$work/dark.gltf"
+expect_error "dark.gltf: the scene has no light" "$work/dark.gltf" --no-default-light
+# Without --no-default-light a scene with no light renders under a constant white
+# environment, with one warning saying so.
+"$pmjtrace" render "$work/dark.gltf" --res 16x16 --spp 4 -o "$work/dark.exr" 2> "$work/err" ||
+  fail "the unlit scene did not render: $(cat "$work/err")"
+[ "$(grep -c "the scene has no light: rendering it under a constant white environment" "$work/err")" = 1 ] ||
+  fail "no single warning about the default light: $(cat "$work/err")"
+oiiotool --info -v "$work/dark.exr" | grep -q 'pmjtrace.environment: "default constant 1,1,1"' ||
+  fail "the default environment is not in the metadata"
 tr -d '\n' < "$textured" | sed 's/"material": *0/"material": 0, "mode": 1/' > "$work/lines.gltf"
 expect_error "lines.gltf: the scene has no triangles" "$work/lines.gltf"
 grep -q "primitive mode 1 is not supported" "$work/err" || fail "no warning naming the primitive mode"
@@ -198,6 +206,24 @@ expect_error "--debug-sample" "$scene" --debug-sample 1,2
 expect_error "cannot read the render state" "$scene" --resume "$work/missing.exr"
 expect_error "differs from the 1 stored" "$scene" --resume "$work/resumed.exr" --seed 2
 expect_error "multiple of 4" "$scene" --adaptive 0.1 --min-spp 6
+# Environment lighting: a map through OpenImageIO, or a constant; each bad value named.
+oiiotool --pattern constant:color=0.5,0.6,0.7 16x8 3 -d float -o "$work/env.exr" || fail "oiiotool made no map"
+oiiotool --pattern constant:color=0.5,0.6,0.7 16x8 3 -o "$work/env.png" || fail "oiiotool made no PNG"
+render --spp 4 --env "$work/env.exr" --env-rotate 90 --env-scale 2 -o "$work/env-lit.exr" ||
+  fail "render under an environment map: $(cat "$work/log")"
+oiiotool --info -v "$work/env-lit.exr" | grep -q 'pmjtrace.environment: "map env.exr sha1 [0-9A-Fa-f]* rotate 90 scale 2"' ||
+  fail "the map is not in the metadata: $(oiiotool --info -v "$work/env-lit.exr" | grep environment)"
+expect_error "missing-env.exr: no such file" "$scene" --env "$work/missing-env.exr"
+expect_error "env.png: an environment map is an EXR or Radiance HDR file" "$scene" --env "$work/env.png"
+expect_error "--env-constant" "$scene" --env-constant 1,2
+expect_error "--env-constant" "$scene" --env-constant 1,-2,3
+expect_error "--env-constant" "$scene" --env-constant nan,1,1
+expect_error "excludes" "$scene" --env "$work/env.exr" --env-constant 1,1,1
+expect_error "--env-scale" "$scene" --env-constant 1,1,1 --env-scale nan
+expect_error "pmjtrace.environment" "$scene" --resume "$work/resumed.exr" --env-constant 1,1,1
+"$pmjtrace" render "$scene" --res 48x32 --spp 8 --env-constant 0.2,0.3,0.4 -o "$work/env-a.exr" 2> /dev/null &&
+  "$pmjtrace" render "$scene" --resume "$work/env-a.exr" --spp 16 --env-constant 0.2,0.3,0.4 2> "$work/log" ||
+  fail "resume under the same constant environment: $(cat "$work/log")"
 expect_error "need --adaptive" "$scene" --min-spp 8
 expect_error "exceeds the most samples" "$scene" --adaptive 0.1 --min-spp 64 --spp 32
 expect_error "--adaptive" "$scene" --adaptive -1

@@ -2,6 +2,7 @@ add_executable(pmjtrace_statistical_tests
   test_adaptive.cpp
   test_convergence.cpp
   test_direct_lighting.cpp
+  test_scene_lights.cpp
   test_render.cpp)
 target_include_directories(pmjtrace_statistical_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(pmjtrace_statistical_tests PRIVATE pmjtrace_analysis pmjtrace_bench GTest::gtest_main)

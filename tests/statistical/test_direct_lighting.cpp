@@ -12,6 +12,7 @@
 
 #include "render/integrator.h"
 #include "render/spherical_triangle.h"
+#include "support/path_estimates.h"
 #include "support/sequence_sampling.h"
 
 namespace pmj {
@@ -106,55 +107,6 @@ struct FloorUnderLight {
   }
 };
 
-// Sample `index` of pattern (trial, dimension pair): a trial is a domain, as a pixel is for
-// the renderer, and path k of a trial's batch is its sample k. A path from the floor to the
-// light (whose black surface ends it) draws the pairs of its first bounce only, and at()
-// would throw on any other.
-template <class S>
-class TrialSamples {
- public:
-  TrialSamples(const S& sequence, uint64_t trial) {
-    for (uint32_t d = 0; d < pair_count(1); ++d) patterns_.push_back(sequence.pattern(trial, d));
-  }
-  void draw(Dimension dimension, uint32_t bounce, std::span<const uint32_t> paths, std::span<Point2> out) const {
-    for (size_t k = 0; k < paths.size(); ++k) out[k] = patterns_.at(pair_index(dimension, bounce)).sample(paths[k]);
-  }
-
- private:
-  std::vector<typename S::Pattern> patterns_;
-};
-
-struct Estimate {
-  double mean, standard_error;
-};
-
-// The mean of `trials` trials of `count` samples each, with its standard error from the
-// spread of the trial means: the samples of a randomised QMC trial are not independent,
-// but the trials are.
-Estimate estimate_radiance(const SceneView& view, const Sequence& sequence, glm::vec3 origin,
-                           glm::vec3 direction, const PathSettings& settings, uint32_t trials,
-                           uint32_t count) {
-  std::vector<double> means(trials);
-  std::visit(
-      [&](const auto& seq) {
-        const std::vector<PathStart> starts(count, PathStart{origin, direction, 0.0f});
-        std::vector<glm::vec3> radiance(count);
-        PathBuffers buffers;
-        for (uint32_t t = 0; t < trials; ++t) {
-          TrialSamples samples(seq, t);
-          trace_paths(view, settings, starts, samples, radiance, buffers);
-          double sum = 0;
-          for (const glm::vec3& l : radiance) sum += l.x;  // grey: any channel
-          means[t] = sum / count;
-        }
-      },
-      sequence);
-  double s = 0, s2 = 0;
-  for (double m : means) s += m, s2 += m * m;
-  double mean = s / trials, variance = std::max(0.0, s2 - s * mean) / (trials - 1);
-  return {mean, std::sqrt(variance / trials)};
-}
-
 class DirectLighting : public testing::TestWithParam<std::string> {};
 
 // Paths (camera to floor, floor to light) see the reflected direct light a / pi * E(x) under
@@ -184,7 +136,7 @@ TEST_P(DirectLighting, MatchesLambertPolygonIrradiance) {
       glm::dvec3 p(scene.point(hit));
       double expected = albedo / std::numbers::pi * lambert_irradiance(light, p, up, emission);
       auto [mean, se] =
-          estimate_radiance(scene.view(), sequence, origin, direction, {3, 0, strategy}, trials, count);
+          test::estimate_radiance(scene.view(), sequence, origin, direction, {3, 0, strategy}, trials, count);
       EXPECT_NEAR(mean, expected, 4 * se + 1e-5 * expected)
           << "strategy " << int(strategy) << ", at " << x.x << ", " << x.z << ", standard error " << se;
     }
@@ -202,7 +154,8 @@ TEST(LightSampling, KeepsTheStratificationOfItsSample) {
   glm::vec3 origin(0.0f, 0.5f, 0.0f), direction(0, -1, 0);
   const PathSettings settings{2, 0, LightStrategy::light_only};
   auto se = [&](const char* name) {
-    return estimate_radiance(scene.view(), make_sequence(name, 3), origin, direction, settings, 32, 1024).standard_error;
+    return test::estimate_radiance(scene.view(), make_sequence(name, 3), origin, direction, settings, 32, 1024)
+        .standard_error;
   };
   EXPECT_LT(se("pmj02"), 0.1 * se("random"));
 }

@@ -46,6 +46,14 @@ struct TestCamera {
   std::vector<std::pair<float, glm::vec3>> translation_keys = {};  // as for meshes
 };
 
+// A KHR_lights_punctual light (its JSON object, as the extension writes it) on a node of its
+// own at `position`, turned by the quaternion `rotation` (x, y, z, w).
+struct TestLight {
+  std::string json;
+  glm::vec3 position{0.0f};
+  glm::vec4 rotation{0, 0, 0, 1};
+};
+
 inline std::string base64(const std::vector<unsigned char>& bytes) {
   static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -63,7 +71,7 @@ inline std::string base64(const std::vector<unsigned char>& bytes) {
 
 // The glTF JSON of the scene (camera looking down -z from its position).
 inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vector<TestMaterial>& materials,
-                             const TestCamera* camera) {
+                             const TestCamera* camera, const std::vector<TestLight>& lights = {}) {
   std::vector<unsigned char> buffer;
   auto append = [&](const void* data, size_t n) {
     auto* p = static_cast<const unsigned char*>(data);
@@ -162,6 +170,8 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
   json << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[)";
   for (size_t m = 0; m < meshes.size(); ++m) json << (m ? "," : "") << m;
   if (camera) json << (meshes.empty() ? "" : ",") << meshes.size();
+  const size_t first_light_node = meshes.size() + (camera ? 1 : 0);
+  for (size_t i = 0; i < lights.size(); ++i) json << (first_light_node + i ? "," : "") << first_light_node + i;
   json << "]}],";
   json << R"("nodes":[)" << nodes.str();
   if (camera)
@@ -172,7 +182,18 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
                  ? R"(,"shutter":[)" + std::to_string(camera->shutter_open) + "," + std::to_string(camera->shutter_close) + "]"
                  : std::string())
          << "}}";
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const TestLight& l = lights[i];
+    json << (first_light_node + i ? "," : "") << R"({"name":"light)" << i << R"(","translation":[)" << l.position.x << ","
+         << l.position.y << "," << l.position.z << R"(],"rotation":[)" << l.rotation.x << "," << l.rotation.y << ","
+         << l.rotation.z << "," << l.rotation.w << R"(],"extensions":{"KHR_lights_punctual":{"light":)" << i << "}}}";
+  }
   json << "],";
+  if (!lights.empty()) {
+    json << R"("extensions":{"KHR_lights_punctual":{"lights":[)";
+    for (size_t i = 0; i < lights.size(); ++i) json << (i ? "," : "") << lights[i].json;
+    json << "]}},";
+  }
   if (camera)
     json << R"("cameras":[{"type":"perspective","perspective":{"yfov":)" << camera->yfov
          << R"(,"aspectRatio":1,"znear":0.01}}],)";
@@ -183,7 +204,8 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
   if (texture_count)
     json << R"("images":[)" << images.str() << R"(],"textures":[)" << textures.str() << R"(],"samplers":[)"
          << samplers.str() << "],";
-  json << R"("extensionsUsed":["KHR_materials_emissive_strength"],)";
+  json << R"("extensionsUsed":["KHR_materials_emissive_strength")" << (lights.empty() ? "" : R"(,"KHR_lights_punctual")")
+       << "],";
   json << R"("accessors":[)" << accessors.str() << "],";
   json << R"("bufferViews":[)" << views.str() << "],";
   json << R"("buffers":[{"byteLength":)" << buffer.size()

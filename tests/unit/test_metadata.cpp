@@ -82,7 +82,7 @@ TEST(RenderMetadata, RefusesAFileWithoutAnyOfItsKeys) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(keys, 20);  // every key but pmjtrace.sampleRanges, which adaptive renders lack
+  EXPECT_EQ(keys, 21);  // every key but pmjtrace.sampleRanges, which adaptive renders lack
 }
 
 TEST(RenderMetadata, RefusesMissingAndMalformedKeysByName) {

@@ -1,11 +1,12 @@
 // The vectorised scatter kernel gives, on every instruction set this CPU runs, exactly what
 // the scalar formulas it stands for give: the light sample's contribution and shadow ray
-// (path_vertex.h's shadow_ray), the cosine-distributed direction in the shading frame
+// (path_vertex.h's shadow_ray, or one without end toward a light at infinity), the cosine-distributed direction in the shading frame
 // (warps.h), roulette and the offset origin.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -45,15 +46,13 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
   const glm::vec3 ns = l.shading_normal[k], reflectance = l.albedo[k] * inv_pi;
   Expected e{};
   if (s.samples_lights) {
-    glm::vec3 to_light = l.light_position[k] - vertex.p;
-    float distance2 = glm::dot(to_light, to_light);
-    glm::vec3 wi = to_light / std::sqrt(distance2);
-    float cos_light = -glm::dot(l.light_normal[k], wi), cos_surface = glm::dot(ns, wi);
-    e.casts = cos_light > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0;
+    const glm::vec3 wi = l.light_wi[k];
+    const float light_pdf = l.light_pdf[k], cos_surface = glm::dot(ns, wi);
+    e.casts = light_pdf > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0;
     if (e.casts) {
-      e.shadow = shadow_ray(vertex, wi, l.light_position[k]);
-      float light_pdf = l.light_pdf_area[k] * distance2 / cos_light;
-      float weight = s.mis_weights ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
+      e.shadow = l.light_infinite[k] ? ShadowRay{leaving(vertex, wi), wi, std::numeric_limits<float>::infinity()}
+                                     : shadow_ray(vertex, wi, l.light_position[k]);
+      float weight = s.mis_weights && !l.light_delta[k] ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
       e.contribution = weight * l.throughput[k] * reflectance * cos_surface * l.light_radiance[k] / light_pdf;
     }
   }
@@ -87,10 +86,14 @@ ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
     l.magnitude[k] = scale;
     l.albedo[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng));
     l.throughput[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 2.0f;
+    // Lights of every kind (area, point, directional or environment) as Lights::sample
+    // gives them, some behind the vertex, some with no sample (pdf 0).
     l.light_position[k] = l.p[k] + in_cube(rng, 4 * scale);
-    l.light_normal[k] = unit(rng);
+    l.light_infinite[k] = rng.below(3) == 0 ? -1 : 0;
+    l.light_delta[k] = rng.below(3) == 0 ? -1 : 0;
+    l.light_wi[k] = l.light_infinite[k] ? unit(rng) : glm::normalize(l.light_position[k] - l.p[k]);
     l.light_radiance[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 10.0f;
-    l.light_pdf_area[k] = uniform(rng) + 0.01f;
+    l.light_pdf[k] = rng.below(8) == 0 ? 0.0f : uniform(rng) + 0.01f;
     l.local_direction[k] = cosine_hemisphere({uniform(rng), uniform(rng)});
     l.choices[k] = {uniform(rng), uniform(rng)};
   }

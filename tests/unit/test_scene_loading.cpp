@@ -6,6 +6,7 @@
 
 #include "render/geometry.h"
 #include "render/gltf_scene.h"
+#include "render/scene_lighting.h"
 #include "support/gltf_builder.h"
 
 namespace pmj {
@@ -95,10 +96,82 @@ TEST_F(SceneLoading, IndexBeyondTheVertices) {
   expect_error(test::gltf_json(meshes, floor_and_light, &camera), "index 4 at 4 is not below the vertex count 4");
 }
 
-TEST_F(SceneLoading, NoLight) {
+// A scene that brings no light is lit by a constant white environment, with one warning,
+// or refused when the default light is turned off.
+TEST_F(SceneLoading, NoLightGetsTheDefaultEnvironment) {
   auto meshes = lit_floor();
   meshes[1].material = 0;
-  expect_error(test::gltf_json(meshes, floor_and_light, &camera), "no emissive material");
+  const std::string path = dir.file("dark.gltf", test::gltf_json(meshes, floor_and_light, &camera));
+  Scene scene = load_gltf_scene(path, {}, warnings);
+  EXPECT_FALSE(scene.lit());
+  light_scene(scene, {}, warnings);
+  ASSERT_TRUE(scene.environment);
+  EXPECT_TRUE(scene.environment->constant());
+  EXPECT_EQ(scene.environment->texels[0], default_environment_radiance);
+  EXPECT_TRUE(warned("dark.gltf: the scene has no light: rendering it under a constant white environment"));
+  EXPECT_EQ(environment_description(scene), "default constant 1,1,1");
+
+  Scene refused = load_gltf_scene(path, {}, warnings);
+  LightingOptions strict;
+  strict.default_light = false;
+  try {
+    light_scene(refused, strict, warnings);
+    ADD_FAILURE() << "lit without a light";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("dark.gltf: the scene has no light"), std::string::npos) << e.what();
+  }
+  // A scene with a light of its own gets no environment.
+  Scene lit = load_text(good_json());
+  light_scene(lit, strict, warnings);
+  EXPECT_FALSE(lit.environment);
+  EXPECT_EQ(environment_description(lit), "none");
+}
+
+// KHR_lights_punctual: each light as the extension defines it, placed by its node (a spot
+// and a directional light shine along the node's -z).
+TEST_F(SceneLoading, PunctualLights) {
+  auto meshes = lit_floor();
+  meshes[1].material = 0;
+  const float half = std::sqrt(0.5f);  // a quarter turn about +x takes -z to -y: straight down
+  const std::vector<test::TestLight> lights = {
+      {R"({"type":"point","color":[1,0.5,0.25],"intensity":8,"range":5})", {0, 2, 0}},
+      {R"({"type":"spot","intensity":3,"spot":{"innerConeAngle":0.2,"outerConeAngle":0.6}})", {1, 3, 0},
+       {-half, 0, 0, half}},
+      {R"({"type":"directional","color":[0.5,0.5,0.5],"intensity":2})", {0, 0, 0}, {-half, 0, 0, half}}};
+  Scene scene = load_text(test::gltf_json(meshes, floor_and_light, &camera, lights));
+  EXPECT_TRUE(scene.lit());
+  ASSERT_EQ(scene.punctual_lights.size(), 3u);
+  const PunctualLight& point = scene.punctual_lights[0];
+  EXPECT_EQ(point.type, PunctualLight::Type::point);
+  EXPECT_EQ(point.intensity, glm::vec3(8, 4, 2));
+  EXPECT_EQ(point.range, 5.0f);
+  EXPECT_EQ(point.position(0), glm::vec3(0, 2, 0));
+  const PunctualLight& spot = scene.punctual_lights[1];
+  EXPECT_EQ(spot.type, PunctualLight::Type::spot);
+  EXPECT_EQ(spot.intensity, glm::vec3(3));  // color defaults to white
+  EXPECT_FLOAT_EQ(spot.cos_inner, std::cos(0.2f));
+  EXPECT_FLOAT_EQ(spot.cos_outer, std::cos(0.6f));
+  EXPECT_NEAR(glm::distance(spot.direction(0), glm::vec3(0, -1, 0)), 0, 1e-6);
+  const PunctualLight& sun = scene.punctual_lights[2];
+  EXPECT_EQ(sun.type, PunctualLight::Type::directional);
+  EXPECT_EQ(sun.intensity, glm::vec3(1));
+  EXPECT_NEAR(glm::distance(sun.direction(0), glm::vec3(0, -1, 0)), 0, 1e-6);
+  EXPECT_FALSE(warned("KHR_lights_punctual")) << "the extension is supported";
+}
+
+TEST_F(SceneLoading, BadPunctualLights) {
+  auto with_light = [&](const std::string& light) {
+    return test::gltf_json(lit_floor(), floor_and_light, &camera, {{light, {0, 2, 0}}});
+  };
+  expect_error(with_light(R"({"type":"area"})"), "KHR_lights_punctual light 0: type 'area' is not point, spot or directional");
+  expect_error(with_light(R"({"type":"point","intensity":-1})"), "intensity must be finite and non-negative");
+  expect_error(with_light(R"({"type":"point","color":[1,-1,1]})"), "color: components must be finite and non-negative");
+  expect_error(with_light(R"({"type":"point","intensity":1e39})"), "color times intensity is not finite");
+  expect_error(with_light(R"({"type":"spot","spot":{"innerConeAngle":0.7,"outerConeAngle":0.6}})"),
+               "spot needs 0 <= innerConeAngle < outerConeAngle <= pi/2");
+  expect_error(replaced(with_light(R"({"type":"point"})"), R"("KHR_lights_punctual":{"light":0})",
+                        R"("KHR_lights_punctual":{"light":3})"),
+               "KHR_lights_punctual: light 3 does not exist");
 }
 
 TEST_F(SceneLoading, AccessorPastItsBufferView) {
