@@ -200,9 +200,32 @@ def image_pixels(arguments):
     return 512 * 512
 
 
-def range_tasks(key, scene, spp, parts, arguments):
-    """The tasks rendering [0, spp) of a scene in `parts` ranges, each to part.exr."""
+# Options that name a file the render reads besides the scene.
+FILE_OPTIONS = ("--env",)
+
+
+def option_files(arguments, base):
+    """The arguments with each file they name (FILE_OPTIONS, relative to base) replaced by its
+    file name, and those files' bytes by name: the EXR records the name alone, so that the
+    worker's render records what a one-machine run does."""
+    arguments, files = list(arguments), {}
+    for k, argument in enumerate(arguments[:-1]):
+        if argument in FILE_OPTIONS:
+            path = Path(base) / arguments[k + 1]
+            try:
+                files[path.name] = path.read_bytes()
+            except OSError as e:
+                raise Failure(f"{argument} {arguments[k + 1]}: {e.strerror}")
+            arguments[k + 1] = path.name
+    return arguments, files
+
+
+def range_tasks(key, scene, spp, parts, arguments, base):
+    """The tasks rendering [0, spp) of a scene in `parts` ranges, each to part.exr; the
+    arguments name files relative to base."""
     scene_argument, files = scene_files(scene)
+    arguments, extra = option_files(arguments, base)
+    files = {**files, **extra}
     pixels = image_pixels(arguments)
     return [{"key": f"{key}-{start}:{count}", "files": files, "outputs": ["part.exr"], "samples": pixels * count,
              "range": (start, count),
@@ -254,7 +277,7 @@ def farm_render(args, client):
     owned = [a for a in args.render_arguments if a.split("=")[0] in SPLIT_OWNS]
     if owned:
         raise Failure(f"{owned[0]}: farm.py render sets it itself or cannot split such a render")
-    tasks = range_tasks("render", args.scene, args.spp, args.parts, args.render_arguments)
+    tasks = range_tasks("render", args.scene, args.spp, args.parts, args.render_arguments, Path.cwd())
     parts, timing = {}, Timing()
 
     def collect(task, result):
@@ -273,7 +296,8 @@ def farm_compare(args, client):
     for name in args.only:
         record = references[name]
         scene_argument, files = scene_files(REPOSITORY / record["scene"])
-        files = {**files, "reference.exr": reference_image(REPOSITORY, name).read_bytes()}
+        flags, flag_files = option_files(compare_flags(record["flags"]), REPOSITORY)
+        files = {**files, **flag_files, "reference.exr": reference_image(REPOSITORY, name).read_bytes()}
         w, h = record["resolution"].split("x")
         spp_total = sum(int(s) for s in args.spp.split(","))
         for sequence in args.sequences.split(","):
@@ -282,7 +306,7 @@ def farm_compare(args, client):
                           "arguments": ["compare", scene_argument, "--reference", "reference.exr", "--csv",
                                         "rows.csv", "--sequences", sequence, "--spp", args.spp, "--seeds",
                                         str(args.seeds), *(["--adaptive", args.adaptive] if args.adaptive else []),
-                                        *compare_flags(record["flags"])]})
+                                        *flags]})
     csvs, timing = {}, Timing()
 
     def collect(task, result):
@@ -313,7 +337,7 @@ def farm_references(args, client):
     tasks = []
     for name in args.only:
         scene, arguments = make_references.render_arguments(name)
-        for task in range_tasks(f"reference-{name}", REPOSITORY / scene, args.spp, args.parts, arguments):
+        for task in range_tasks(f"reference-{name}", REPOSITORY / scene, args.spp, args.parts, arguments, REPOSITORY):
             tasks.append({**task, "name": name})
     parts, timing = {name: {} for name in args.only}, Timing()
     args.output_dir.mkdir(parents=True, exist_ok=True)

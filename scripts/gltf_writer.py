@@ -79,7 +79,7 @@ class Document:
     def __init__(self, generator, scene_name, sections=SECTIONS, narrow_indices=True):
         self.gltf = {
             "asset": {"version": "2.0", "generator": generator},
-            "extensionsUsed": ["KHR_materials_emissive_strength"],
+            "extensionsUsed": ["KHR_materials_emissive_strength", "KHR_materials_specular"],
             "scene": 0,
             "scenes": [{"name": scene_name, "nodes": []}],
             **{section: [] for section in sections},
@@ -88,6 +88,7 @@ class Document:
         self.chunks = []
         self.offset = 0
         self.images = {}  # uri -> PNG bytes
+        self.side_files = {}  # file name -> bytes: files the scene is rendered with, beside it
 
     def accessor(self, array, accessor_type, kind, bounds=False):
         """Appends array as float32 (kind "float"), uint16 or uint32 ("index") data, or as
@@ -141,20 +142,27 @@ class Document:
         g["textures"].append({"sampler": 0, "source": len(g["images"]) - 1})
         return len(g["textures"]) - 1
 
-    def material(self, name, colour, texture=None, emission=None):
-        """A Lambertian material; with emission (colour, strength), a black emitter: it
-        reflects nothing."""
+    def material(self, name, colour, texture=None, emission=None, metallic=None, roughness=1.0):
+        """A Lambertian material (glTF's dielectric without its specular layer:
+        KHR_materials_specular's specularFactor 0); with metallic (0 to 1), glTF's
+        metallic-roughness material of that roughness, specular layer included; with emission
+        (colour, strength), a black emitter: it reflects nothing."""
         base = colour if emission is None else (0.0, 0.0, 0.0)
         material = {"name": name,
                     "pbrMetallicRoughness": {"baseColorFactor": [*base, 1.0],
-                                             "metallicFactor": 0.0, "roughnessFactor": 1.0}}
+                                             "metallicFactor": float(metallic or 0.0),
+                                             "roughnessFactor": float(roughness)}}
+        extensions = {}
+        if metallic is None:
+            extensions["KHR_materials_specular"] = {"specularFactor": 0.0}
         if texture is not None:
             material["pbrMetallicRoughness"]["baseColorTexture"] = {"index": texture}
         if emission is not None:
             factor, strength = emission
             material["emissiveFactor"] = [float(x) for x in factor]
-            material["extensions"] = {"KHR_materials_emissive_strength":
-                                      {"emissiveStrength": float(strength)}}
+            extensions["KHR_materials_emissive_strength"] = {"emissiveStrength": float(strength)}
+        if extensions:
+            material["extensions"] = extensions
         self.gltf["materials"].append(material)
         return len(self.gltf["materials"]) - 1
 
@@ -222,7 +230,7 @@ class Document:
         bin_name = gltf_path.with_suffix(".bin").name
         self.gltf["buffers"].append({"byteLength": self.offset, "uri": bin_name})
         gltf = {key: value for key, value in self.gltf.items() if value != []}
-        files = [*self.images.items(), (bin_name, b"".join(self.chunks)),
+        files = [*self.images.items(), *self.side_files.items(), (bin_name, b"".join(self.chunks)),
                  (gltf_path.name, to_json(gltf).encode())]
         for name, data in files:
             write_atomically(gltf_path.parent / name, data)

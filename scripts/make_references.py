@@ -42,6 +42,8 @@ SCENES = {
                           "regression"),
     "dof": ("scenes/dof.gltf", "160x120", [], "regression"),
     "motion-blur": ("scenes/motion-blur.gltf", "160x120", [], "regression"),
+    "teapots-glossy": ("scenes/teapots-glossy.gltf", "160x120", [], "regression"),
+    "teapots-sky": ("scenes/teapots-sky.gltf", "160x120", ["--env", "scenes/teapots-sky.hdr"], "regression"),
     "anchor-cornell": ("scenes/anchors/cornell.gltf", "256x256", ANCHOR_FLAGS, "anchor"),
     "anchor-smalllight": ("scenes/anchors/smalllight.gltf", "256x256", ANCHOR_FLAGS, "anchor"),
     "anchor-checker": ("scenes/anchors/checker.gltf", "256x256", ANCHOR_FLAGS, "anchor"),

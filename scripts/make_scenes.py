@@ -14,6 +14,12 @@
   through a wide thin lens (the lens dimension: bokeh disks).
 - motion-blur: a teapot sliding sideways over the shutter [0, 1] and a small light moving
   past behind it (the time dimension: streaks).
+- teapots-glossy: the checkerboard layout and lights with glTF metallic-roughness teapots,
+  rough gold, a red dielectric with its specular layer and polished silver (the BSDF
+  dimensions: glossy reflections of the board and the lights).
+- teapots-sky: rough gold, glossy red and a Lambertian blue teapot on a plain ground, lit
+  by an environment map alone, teapots-sky.hdr, a sky with a small bright sun (render it
+  with --env scenes/teapots-sky.hdr; the light's dimension over an image).
 
 Every scene is glTF 2.0: scenes/NAME.gltf with its buffer NAME.bin, and PNG textures
 NAME-*.png where it has any, all referenced by relative URIs. Each teapot is one node over a
@@ -23,7 +29,7 @@ atomically (buffers and images before the .gltf that refers to them), and a run 
 same bytes every time.
 
 Usage:
-  scripts/make_scenes.py                        # all five scenes into scenes/
+  scripts/make_scenes.py                        # all seven scenes into scenes/
   scripts/make_scenes.py --only dof,motion-blur --output-dir /tmp/scenes
 """
 
@@ -40,7 +46,7 @@ from script_support import (REPOSITORY, Failure, add_teapot_resolution_argument,
 from teapot import tessellate_teapot_with_uvs
 
 DEFAULT_OUTPUT_DIR = REPOSITORY / "scenes"
-# Coarser than the default scene's 12, to keep the five scenes small; shading normals hide
+# Coarser than the default scene's 12, to keep the scenes small; shading normals hide
 # the facets.
 DEFAULT_TEAPOT_RESOLUTION = 10
 GENERATOR = "scripts/make_scenes.py"
@@ -315,11 +321,8 @@ def teapots_camera(doc):
                {"aperture_radius": 0.0, "focus_distance": focus})
 
 
-def teapots_checker(doc, teapot, prefix):
-    texture = doc.texture(f"{prefix}-teapot.png", checker_image())
-    materials = [doc.material(f"teapot {k + 1} checker", tint, texture)
-                 for k, tint in enumerate(TEAPOT_TINTS)]
-    add_teapots(doc, teapot, materials, TEAPOT_LAYOUT, with_uvs=True)
+def checkerboard_stage(doc):
+    """The checkerboard the teapots stand on, its key and fill lights and the camera."""
     positions, normals, (light, dark) = ground_grid(GROUND_HALF_WIDTH, GROUND_Z, GROUND_TILE)
     attributes = doc.geometry(positions, normals)
     doc.node({"name": "checkerboard", "mesh": doc.mesh("checkerboard", [
@@ -327,6 +330,14 @@ def teapots_checker(doc, teapot, prefix):
         (attributes, doc.indices(dark), doc.material("dark tiles", GROUND_DARK))])})
     add_lights(doc, [KEY_LIGHT, FILL_LIGHT])
     teapots_camera(doc)
+
+
+def teapots_checker(doc, teapot, prefix):
+    texture = doc.texture(f"{prefix}-teapot.png", checker_image())
+    materials = [doc.material(f"teapot {k + 1} checker", tint, texture)
+                 for k, tint in enumerate(TEAPOT_TINTS)]
+    add_teapots(doc, teapot, materials, TEAPOT_LAYOUT, with_uvs=True)
+    checkerboard_stage(doc)
 
 
 def teapots_textured(doc, teapot, prefix):
@@ -409,12 +420,87 @@ def motion_blur(doc, teapot, prefix):
                 "shutter": [float(t) for t in MOTION_SHUTTER]})
 
 
+# teapots-glossy's teapots: (name, base colour, metallic, roughness), in TEAPOT_LAYOUT's order.
+GLOSSY_TEAPOTS = (("rough gold", (1.0, 0.77, 0.34), 1.0, 0.35),
+                  ("glossy red dielectric", (0.7, 0.08, 0.06), 0.0, 0.25),
+                  ("polished silver", (0.95, 0.93, 0.88), 1.0, 0.12))
+# teapots-sky's map: equirectangular, its top row up (+y), its centre column toward -z.
+SKY_SIZE = (256, 128)
+SKY_ZENITH, SKY_HORIZON, SKY_GROUND = (0.1, 0.19, 0.4), (0.38, 0.4, 0.45), (0.05, 0.04, 0.035)
+SUN_DIRECTION = (0.55, 0.62, 0.56)  # toward the sun: behind the camera's right shoulder
+SUN_ANGULAR_RADIUS = math.radians(3.0)
+SUN_RADIANCE = (210.0, 200.0, 180.0)
+
+
+def sky_map():
+    """The sky's radiance per texel (height x width x 3): a gradient from horizon to zenith,
+    dark ground below, and a sun disk some 4 texels across, where two thirds of the light
+    on an upward surface comes from."""
+    width, height = SKY_SIZE
+    v = (np.arange(height) + 0.5) / height
+    u = (np.arange(width) + 0.5) / width
+    theta, phi = np.meshgrid(v * math.pi, (u - 0.5) * 2 * math.pi, indexing="ij")
+    directions = np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], axis=-1)
+    up = np.clip(directions[..., 1], 0.0, 1.0)[..., None] ** 0.5
+    sky = (1 - up) * np.array(SKY_HORIZON) + up * np.array(SKY_ZENITH)
+    rgb = np.where(directions[..., 1:2] > 0, sky, np.array(SKY_GROUND))
+    sun = directions @ normalised(SUN_DIRECTION) > math.cos(SUN_ANGULAR_RADIUS)
+    rgb[sun] = SUN_RADIANCE
+    return rgb
+
+
+def radiance_hdr(rgb):
+    """The bytes of a Radiance HDR file of rgb (rows top first): RGBE texels, each scanline
+    run-length encoded as the format's readers expect (literal runs only)."""
+    height, width, _ = rgb.shape
+    header = f"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y {height} +X {width}\n".encode()
+    largest = rgb.max(axis=-1)
+    mantissa, exponent = np.frexp(largest)
+    scale = np.where(largest > 1e-32, mantissa * 256.0 / np.maximum(largest, 1e-32), 0.0)
+    rgbe = np.zeros((height, width, 4), dtype=np.uint8)
+    rgbe[..., :3] = np.clip(rgb * scale[..., None], 0, 255).astype(np.uint8)
+    rgbe[..., 3] = np.where(largest > 1e-32, exponent + 128, 0).astype(np.uint8)
+    out = bytearray(header)
+    for row in rgbe:
+        out += bytes([2, 2, width >> 8, width & 255])
+        for channel in range(4):
+            values = row[:, channel].tobytes()
+            for start in range(0, width, 128):
+                chunk = values[start:start + 128]
+                out += bytes([len(chunk)]) + chunk
+    return bytes(out)
+
+
+def glossy_materials(doc):
+    return [doc.material(f"teapot {k + 1} {name}", colour, metallic=metallic, roughness=roughness)
+            for k, (name, colour, metallic, roughness) in enumerate(GLOSSY_TEAPOTS)]
+
+
+def teapots_glossy(doc, teapot, prefix):
+    add_teapots(doc, teapot, glossy_materials(doc), TEAPOT_LAYOUT, with_uvs=False)
+    checkerboard_stage(doc)
+
+
+def teapots_sky(doc, teapot, prefix):
+    # The polished teapot would focus the sun into caustics on the ground, which paths find
+    # only by chance: a Lambertian one stands in for it.
+    rough_gold, glossy_red, _ = glossy_materials(doc)
+    lambertian = doc.material("teapot 3", TEAPOT_TINTS[2])
+    add_teapots(doc, teapot, [rough_gold, glossy_red, lambertian], TEAPOT_LAYOUT, with_uvs=False)
+    positions, normals, _, triangles = ground_quad(GROUND_HALF_WIDTH, GROUND_Z)
+    doc.mesh_node("ground", doc.material("ground", GROUND_LIGHT), positions, normals, triangles)
+    doc.side_files[f"{prefix}.hdr"] = radiance_hdr(sky_map())
+    teapots_camera(doc)
+
+
 SCENES = {
     "teapots-checker": ("Checkered teapots on a checkerboard", teapots_checker),
     "teapots-textured": ("Smoothly textured teapots", teapots_textured),
     "teapots-arealight": ("Teapots lit by one square area light", teapots_arealight),
     "dof": ("A teapot in focus before bokeh emitters", dof),
     "motion-blur": ("A teapot and a light moving over the shutter", motion_blur),
+    "teapots-glossy": ("Metal and glossy dielectric teapots on a checkerboard", teapots_glossy),
+    "teapots-sky": ("Glossy teapots under a sky with a sun (--env teapots-sky.hdr)", teapots_sky),
 }
 
 

@@ -102,7 +102,7 @@ def reference_record(repository, name):
 def compare_flags(render_flags):
     """Of a reference's render flags (references.json), those `pmjtrace compare` takes too."""
     out = [f for f in render_flags if f == "--fixed-pixel"]
-    for option in ("--max-depth", "--roulette-depth"):
+    for option in ("--max-depth", "--roulette-depth", "--env", "--env-rotate", "--env-scale", "--env-constant"):
         if option in render_flags:
             out += [option, render_flags[render_flags.index(option) + 1]]
     return out
@@ -114,7 +114,8 @@ def run_compare(binary, repository, name, csv_path, arguments):
     record = reference_record(repository, name)
     return run_pmjtrace(binary, ["compare", Path(repository) / record["scene"],
                                  "--reference", reference_image(repository, name),
-                                 "--csv", csv_path, *arguments, *compare_flags(record["flags"])])
+                                 "--csv", Path(csv_path).resolve(), *arguments, *compare_flags(record["flags"])],
+                        cwd=repository)  # the flags name files (an --env map) as the repository does
 
 
 def read_compare_csv(path):

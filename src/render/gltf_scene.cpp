@@ -76,17 +76,22 @@ class Loader {
       out.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
       const auto& pbr = m.pbrMetallicRoughness;
       out.albedo = finite_colour(pbr.baseColorFactor, name + " baseColorFactor");
-      out.albedo_texture = texture_slot(pbr.baseColorTexture, name + " baseColorTexture", scene);
-      if (pbr.metallicFactor > 0) warn(name + ": metallic surfaces are rendered as Lambertian");
+      out.albedo_texture = texture_slot(pbr.baseColorTexture, name + " baseColorTexture", scene, Encoding::srgb);
+      out.metallic = unit_factor(pbr.metallicFactor, name + " metallicFactor");
+      out.roughness = unit_factor(pbr.roughnessFactor, name + " roughnessFactor");
+      out.metallic_roughness_texture =
+          texture_slot(pbr.metallicRoughnessTexture, name + " metallicRoughnessTexture", scene, Encoding::linear);
       if (m.normalTexture.index >= 0) warn(name + ": normalTexture is ignored");
       if (m.occlusionTexture.index >= 0) warn(name + ": occlusionTexture is ignored");
-      out.emission_texture = texture_slot(m.emissiveTexture, name + " emissiveTexture", scene);
+      out.emission_texture = texture_slot(m.emissiveTexture, name + " emissiveTexture", scene, Encoding::srgb);
       if (m.alphaMode != "OPAQUE") warn(name + ": alphaMode " + m.alphaMode + " is ignored (opaque)");
       float strength = 1.0f;
       for (const auto& [ext, value] : m.extensions) {
         if (ext == "KHR_materials_emissive_strength" && value.Has("emissiveStrength")) {
           strength = float(value.Get("emissiveStrength").GetNumberAsDouble());
           if (!std::isfinite(strength) || strength < 0) fail(name + ": emissiveStrength must be finite and non-negative");
+        } else if (ext == "KHR_materials_specular") {
+          read_specular(value, name + " KHR_materials_specular", out);
         } else {
           warn(name + ": extension " + ext + " is ignored");
         }
@@ -99,27 +104,94 @@ class Loader {
       scene.materials.push_back(out);
     }
     default_material_ = uint32_t(scene.materials.size());
-    Material fallback;
+    Material fallback;  // glTF's default: white, metallic and rough
     fallback.name = "glTF default material";
     fallback.albedo = glm::vec3(1.0f);
+    fallback.metallic = 1.0f;
     scene.materials.push_back(fallback);
   }
 
-  // The scene texture for a material's texture reference, decoded on first use; none (and
-  // a warning) where the image cannot be had.
-  TextureSlot texture_slot(const tinygltf::TextureInfo& info, const std::string& what, Scene& scene) {
-    if (info.index < 0) return {};
-    if (info.index >= int(model_.textures.size())) fail(what + ": texture " + std::to_string(info.index) + " does not exist");
-    if (info.texCoord < 0 || info.texCoord > 7) fail(what + ": texCoord " + std::to_string(info.texCoord) + " out of range");
-    for (const auto& [ext, value] : info.extensions) warn(what + ": extension " + ext + " is ignored");
-    auto cached = texture_of_.find(info.index);
-    if (cached != texture_of_.end()) return {cached->second, info.texCoord};
-    int index = decode_texture(info.index, what, scene);
-    texture_of_[info.index] = index;
-    return {index, info.texCoord};
+  // A material factor in [0, 1], as glTF requires.
+  float unit_factor(double value, const std::string& what) const {
+    if (!(value >= 0 && value <= 1)) fail(what + ": must be in [0, 1], not " + number(value));
+    return float(value);
   }
 
-  int decode_texture(int texture_index, const std::string& what, Scene& scene) {
+  // KHR_materials_specular's factors; its textures are not read.
+  void read_specular(const tinygltf::Value& value, const std::string& what, Material& out) {
+    if (!value.IsObject()) fail(what + ": must be an object");
+    if (value.Has("specularFactor")) {
+      const auto& factor = value.Get("specularFactor");
+      if (!factor.IsNumber()) fail(what + ": specularFactor must be a number");
+      out.specular = unit_factor(factor.GetNumberAsDouble(), what + " specularFactor");
+    }
+    if (value.Has("specularColorFactor")) {
+      const auto& colour = value.Get("specularColorFactor");
+      std::vector<double> components;
+      for (int i = 0; colour.IsArray() && i < int(colour.ArrayLen()); ++i)
+        components.push_back(colour.Get(i).IsNumber() ? colour.Get(i).GetNumberAsDouble() : -1.0);
+      if (components.size() != 3) fail(what + ": specularColorFactor needs 3 components");
+      out.specular_colour = finite_colour(components, what + " specularColorFactor");
+    }
+    for (const char* texture : {"specularTexture", "specularColorTexture"})
+      if (value.Has(texture)) warn(what + ": " + texture + " is ignored (its factor is used alone)");
+  }
+
+  // How a texture's values are encoded: colours in sRGB, other data linearly.
+  enum class Encoding { srgb, linear };
+
+  // The scene texture for a material's texture reference, decoded on first use; none (and
+  // a warning) where the image cannot be had.
+  TextureSlot texture_slot(const tinygltf::TextureInfo& info, const std::string& what, Scene& scene,
+                           Encoding encoding) {
+    if (info.index < 0) return {};
+    if (info.index >= int(model_.textures.size())) fail(what + ": texture " + std::to_string(info.index) + " does not exist");
+    TextureSlot slot{-1, info.texCoord};
+    for (const auto& [ext, value] : info.extensions) {
+      if (ext == "KHR_texture_transform") read_texture_transform(value, what + " KHR_texture_transform", slot);
+      else warn(what + ": extension " + ext + " is ignored");
+    }
+    if (slot.uv_set < 0 || slot.uv_set > 7) fail(what + ": texCoord " + std::to_string(slot.uv_set) + " out of range");
+    auto cached = texture_of_.find({info.index, encoding});
+    slot.texture = cached != texture_of_.end() ? cached->second : decode_texture(info.index, what, scene, encoding);
+    texture_of_[{info.index, encoding}] = slot.texture;
+    return slot;
+  }
+
+  // KHR_texture_transform: (u, v) -> offset + rotation(scale (u, v)), the rotation turning
+  // the coordinates counter-clockwise (the image clockwise), and texCoord overriding the
+  // slot's.
+  void read_texture_transform(const tinygltf::Value& value, const std::string& what, TextureSlot& slot) {
+    if (!value.IsObject()) fail(what + ": must be an object");
+    auto pair = [&](const char* key, glm::vec2 fallback) {
+      if (!value.Has(key)) return fallback;
+      const auto& v = value.Get(key);
+      if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+        fail(what + ": " + key + " must be two numbers");
+      const glm::vec2 out(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
+      if (!std::isfinite(out.x) || !std::isfinite(out.y)) fail(what + ": " + key + " must be finite");
+      return out;
+    };
+    const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
+    float rotation = 0;
+    if (value.Has("rotation")) {
+      const auto& r = value.Get("rotation");
+      rotation = r.IsNumber() ? float(r.GetNumberAsDouble()) : NAN;
+      if (!std::isfinite(rotation)) fail(what + ": rotation must be a finite number");
+    }
+    if (value.Has("texCoord")) {
+      if (!value.Get("texCoord").IsInt()) fail(what + ": texCoord must be an integer");
+      slot.uv_set = value.Get("texCoord").GetNumberAsInt();
+    }
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    const glm::mat3 translate(glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(offset, 1));
+    const glm::mat3 rotate(glm::vec3(c, -s, 0), glm::vec3(s, c, 0), glm::vec3(0, 0, 1));
+    const glm::mat3 stretch(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, 1));
+    slot.transform = translate * rotate * stretch;
+    slot.transformed = true;
+  }
+
+  int decode_texture(int texture_index, const std::string& what, Scene& scene, Encoding encoding) {
     const auto& texture = model_.textures[texture_index];
     // KHR_texture_basisu, EXT_texture_webp and the like name another image; the texture's
     // own source, if any, is the fallback every viewer can read.
@@ -158,15 +230,16 @@ class Loader {
     t.name = image_name;
     t.width = decoded.width;
     t.height = decoded.height;
-    // glTF colour textures are sRGB-encoded. Grey images (with or without alpha) give their
-    // one value to R, G and B; alpha is not read.
+    // glTF colour textures are sRGB-encoded, others linear. Grey images (with or without
+    // alpha) give their one value to R, G and B; alpha is not read.
     t.texels.resize(size_t(t.width) * t.height);
     const bool grey = decoded.channels < 3;
     for (size_t i = 0; i < t.texels.size(); ++i)
       for (int c = 0; c < 3; ++c) {
         float v = decoded.values[i * decoded.channels + (grey ? 0 : c)];
         if (!std::isfinite(v)) fail(image_name + ": texel " + std::to_string(i) + " is not finite");
-        t.texels[i][c] = srgb_to_linear(std::clamp(v, 0.0f, 1.0f));
+        v = std::clamp(v, 0.0f, 1.0f);
+        t.texels[i][c] = encoding == Encoding::srgb ? srgb_to_linear(v) : v;
       }
     if (texture.sampler >= 0 && texture.sampler < int(model_.samplers.size())) {
       const auto& sampler = model_.samplers[texture.sampler];
@@ -597,7 +670,7 @@ class Loader {
     if (prim.material < 0 || prim.material >= int(scene.materials.size())) return;
     const Material& m = scene.materials[prim.material];
     int sets = 0;
-    for (TextureSlot slot : {m.albedo_texture, m.emission_texture})
+    for (TextureSlot slot : {m.albedo_texture, m.emission_texture, m.metallic_roughness_texture})
       if (slot.texture >= 0) sets = std::max(sets, slot.uv_set + 1);
     out.uvs.resize(sets);
     for (int set = 0; set < sets; ++set) {
@@ -784,7 +857,7 @@ class Loader {
   std::map<int, NodeTracks> animated_;  // node -> its animated properties
   std::vector<float> step_times_;       // animation times of the motion steps
   ImageDecoder decode_image_;
-  std::map<int, int> texture_of_;  // glTF texture -> scene texture (or -1)
+  std::map<std::pair<int, Encoding>, int> texture_of_;  // glTF texture -> scene texture (or -1)
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
-// A unidirectional path tracer for Lambertian surfaces lit by one-sided Lambertian area
-// lights, punctual lights and an environment: next-event estimation and BSDF sampling,
+// A unidirectional path tracer for glTF's metallic-roughness surfaces (render/bsdf.h; the
+// Lambertian ones on a faster path of their own) lit by one-sided Lambertian area lights,
+// punctual lights and an environment: next-event estimation and BSDF sampling,
 // combined by multiple importance sampling with the power heuristic (light sampling alone at
 // the last vertex; punctual lights, which no direction finds, by light sampling alone), and
 // Russian roulette past a configurable depth.
@@ -23,6 +24,7 @@
 
 #include <glm/glm.hpp>
 
+#include "render/bsdf.h"
 #include "render/lights.h"
 #include "render/path_vertex.h"
 #include "render/ray_tracer.h"
@@ -140,6 +142,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
   b.active_.resize(n);
   std::iota(b.active_.begin(), b.active_.end(), 0u);
   const bool samples_lights = settings.strategy != LightStrategy::bsdf_only && !view.lights.empty();
+  const bool glossy = !view.scene.lambertian();
   ProfileClock clock(b.profile);
   if (b.profile) b.profile->paths += n;
 
@@ -197,7 +200,14 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       if (segments >= settings.max_segments) continue;
       const glm::vec3 albedo =
           surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
-      if (!reflects(albedo)) continue;
+      SurfaceBsdf bsdf{albedo};
+      if (glossy) {
+        const glm::vec3 texel =
+            surface_colour(view.scene, mesh, tri, hit.u, hit.v, glm::vec3(1.0f), material.metallic_roughness_texture);
+        bsdf = surface_bsdf(albedo, material.metallic * texel.z, material.roughness * texel.y, material.specular,
+                            material.specular_colour);
+      }
+      if (!reflects(bsdf)) continue;
       // The shading frame faces the incoming ray, as the vertex's facing normal does.
       glm::vec3 ns = vertex.facing;
       if (!mesh.normals.empty()) {
@@ -209,6 +219,13 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       lanes.p[scattering] = vertex.p, lanes.ng[scattering] = vertex.ng, lanes.facing[scattering] = vertex.facing;
       lanes.magnitude[scattering] = vertex.magnitude;
       lanes.shading_normal[scattering] = ns, lanes.albedo[scattering] = albedo;
+      if (glossy) {
+        const glm::vec3 wo = -path.direction;
+        lanes.wo[scattering] = wo, lanes.f0[scattering] = bsdf.f0;
+        lanes.metallic[scattering] = bsdf.metallic, lanes.alpha[scattering] = bsdf.alpha;
+        lanes.f90[scattering] = bsdf.f90;
+        lanes.specular_probability[scattering] = specular_probability(bsdf, glm::dot(ns, wo));
+      }
       lanes.throughput[scattering++] = path.throughput;
     }
     b.scattering_paths_.resize(scattering);
@@ -237,10 +254,16 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
         lanes.light_radiance[k] = light.radiance, lanes.light_pdf[k] = light.pdf;
         lanes.light_delta[k] = light.delta ? -1 : 0, lanes.light_infinite[k] = light.infinite ? -1 : 0;
       }
-      if (samples_bsdf) lanes.local_direction[k] = cosine_hemisphere(b.bsdf_points_[k]);
+      if (samples_bsdf && glossy) {
+        const SurfaceBsdf bsdf{lanes.albedo[k], lanes.metallic[k], lanes.alpha[k], lanes.f0[k], lanes.f90[k]};
+        const glm::vec3 wo = Frame(lanes.shading_normal[k]).to_local(lanes.wo[k]);
+        lanes.local_direction[k] = sample_bsdf(bsdf, lanes.specular_probability[k], wo, b.bsdf_points_[k]);
+      } else if (samples_bsdf) {
+        lanes.local_direction[k] = cosine_hemisphere(b.bsdf_points_[k]);
+      }
       lanes.choices[k] = b.choices_[k];
     }
-    scatter({samples_lights, settings.strategy == LightStrategy::mis && !last, samples_bsdf,
+    scatter({glossy, samples_lights, settings.strategy == LightStrategy::mis && !last, samples_bsdf,
              settings.roulette_segments > 0 && segments >= settings.roulette_segments},
             lanes, scattering);
     b.shadow_rays_.resize(scattering);

@@ -29,9 +29,6 @@ inline PathVertex path_vertex(const Mesh& mesh, const Hit& hit, glm::vec3 direct
           vertex_magnitude(p0, p1, p2)};
 }
 
-// A surface of albedo zero (an emitter's, typically) reflects nothing: a path ends there.
-inline bool reflects(glm::vec3 albedo) { return albedo != glm::vec3(0.0f); }
-
 // The origin of a ray leaving the vertex in direction wi.
 inline glm::vec3 leaving(const PathVertex& v, glm::vec3 wi) { return offset_ray_origin(v.p, v.ng, wi, v.magnitude); }
 

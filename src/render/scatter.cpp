@@ -78,6 +78,49 @@ HWY_INLINE V largest(V a, V b, V c) {
   return hn::IfThenElse(hn::Lt(ab, c), c, ab);
 }
 
+// The metallic-roughness BRDF at a vector of vertices (bsdf.h's SurfaceBsdf, and the
+// specular lobe's share of the sampling mixture).
+struct Bsdf {
+  V3 base, f0;
+  V metallic, alpha, f90, specular_probability;
+};
+
+HWY_INLINE V pow5(V x) {
+  const V x2 = hn::Mul(x, x);
+  return hn::Mul(hn::Mul(x2, x2), x);
+}
+
+// bsdf_cosines (bsdf.h).
+struct Cosines {
+  V nv, nl, nh, vh;
+};
+HWY_INLINE Cosines cosines(const V3& n, const V3& wo, const V3& wi) {
+  const V3 sum = wo + wi;
+  const V3 h = sum / hn::Sqrt(dot(sum, sum));
+  return {dot(n, wo), dot(n, wi), dot(n, h), dot(wo, h)};
+}
+
+// evaluate_bsdf (bsdf.h): the BRDF's value into f, the mixture's density into pdf.
+HWY_INLINE void evaluate(D d, const Bsdf& b, const Cosines& c, V3& f, V& pdf) {
+  const V one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f);
+  const V pi = hn::Set(d, std::numbers::pi_v<float>), inv_pi = hn::Set(d, std::numbers::inv_pi_v<float>);
+  const V3 ones{one, one, one}, f90{b.f90, b.f90, b.f90};
+  const V a2 = hn::Mul(b.alpha, b.alpha), one_minus_a2 = hn::Sub(one, a2);
+  const V denominator = hn::Sub(one, hn::Mul(hn::Mul(c.nh, c.nh), one_minus_a2));
+  const V distribution = hn::Div(a2, hn::Mul(hn::Mul(pi, denominator), denominator));
+  const V lv = hn::Sqrt(hn::Add(hn::Mul(hn::Mul(c.nv, c.nv), one_minus_a2), a2));
+  const V ll = hn::Sqrt(hn::Add(hn::Mul(hn::Mul(c.nl, c.nl), one_minus_a2), a2));
+  const V specular = hn::Mul(distribution, hn::Div(half, hn::Add(hn::Mul(c.nl, lv), hn::Mul(c.nv, ll))));
+  const V q5 = pow5(hn::Sub(one, c.vh));
+  const V3 fd = b.f0 + (f90 - b.f0) * q5;
+  const V3 fm = b.base + (ones - b.base) * q5;
+  const V3 dielectric = (ones - fd) * (b.base * inv_pi) + fd * specular;
+  f = hn::Sub(one, b.metallic) * dielectric + b.metallic * (fm * specular);
+  const V specular_pdf = hn::Mul(distribution, hn::Div(half, hn::Add(c.nv, lv)));
+  pdf = hn::Add(hn::Mul(hn::Sub(one, b.specular_probability), hn::Mul(c.nl, inv_pi)),
+                hn::Mul(b.specular_probability, specular_pdf));
+}
+
 void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
   const D d;
   const DI di;
@@ -89,6 +132,13 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
     const V3 throughput = load3(d, &l.throughput[k]);
     const V magnitude = hn::LoadU(d, &l.magnitude[k]);
     const V3 reflectance = albedo * inv_pi;
+    Bsdf bsdf{};
+    V3 wo{};
+    if (settings.glossy) {
+      bsdf = {albedo, load3(d, &l.f0[k]), hn::LoadU(d, &l.metallic[k]), hn::LoadU(d, &l.alpha[k]),
+              hn::LoadU(d, &l.f90[k]), hn::LoadU(d, &l.specular_probability[k])};
+      wo = load3(d, &l.wo[k]);
+    }
 
     if (settings.samples_lights) {
       const V3 light_p = load3(d, &l.light_position[k]), wi = load3(d, &l.light_wi[k]);
@@ -96,7 +146,14 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
       const M delta = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &l.light_delta[k]), hn::Zero(di)));
       const M infinite = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &l.light_infinite[k]), hn::Zero(di)));
       const V cos_surface = dot(ns, wi);
-      const M casts = hn::And(hn::And(hn::Gt(light_pdf, zero), hn::Gt(cos_surface, zero)), hn::Gt(dot(wi, facing), zero));
+      M casts = hn::And(hn::And(hn::Gt(light_pdf, zero), hn::Gt(cos_surface, zero)), hn::Gt(dot(wi, facing), zero));
+      V3 f = reflectance;
+      V bsdf_pdf = hn::Mul(cos_surface, inv_pi);
+      if (settings.glossy) {
+        const Cosines c = cosines(ns, wo, wi);
+        casts = hn::And(casts, hn::Gt(c.nv, zero));
+        evaluate(d, bsdf, c, f, bsdf_pdf);
+      }
       // shadow_ray (path_vertex.h), or toward a light at infinity, without end.
       const V3 origin = offset_origin(d, p, ng, wi, magnitude);
       const V3 shadow = light_p - origin;
@@ -106,11 +163,9 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
       hn::StoreU(hn::IfThenElse(infinite, hn::Set(d, std::numeric_limits<float>::infinity()),
                                 hn::Mul(length, hn::Set(d, 1.0f - shadow_ray_shortening))),
                  d, &l.shadow_t_max[k]);
-      const V weight = settings.mis_weights
-                           ? hn::IfThenElse(delta, hn::Set(d, 1.0f), power_heuristic(light_pdf, hn::Mul(cos_surface, inv_pi)))
-                           : hn::Set(d, 1.0f);
-      const V3 contribution =
-          ((((weight * throughput) * reflectance) * cos_surface) * load3(d, &l.light_radiance[k])) / light_pdf;
+      const V weight = settings.mis_weights ? hn::IfThenElse(delta, hn::Set(d, 1.0f), power_heuristic(light_pdf, bsdf_pdf))
+                                            : hn::Set(d, 1.0f);
+      const V3 contribution = ((((weight * throughput) * f) * cos_surface) * load3(d, &l.light_radiance[k])) / light_pdf;
       store3(d, contribution, &l.contribution[k]);
       hn::StoreU(hn::BitCast(di, hn::VecFromMask(d, casts)), di, &l.casts_shadow[k]);
     }
@@ -119,7 +174,18 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
     const V3 wi = to_world(d, ns, load3(d, &l.local_direction[k]));
     const V cos_surface = dot(ns, wi);
     M goes_on = hn::And(hn::Not(hn::Le(dot(wi, facing), zero)), hn::Not(hn::Le(cos_surface, zero)));
-    V3 next_throughput = throughput * albedo;
+    V3 next_throughput;
+    V next_bsdf_pdf;
+    if (settings.glossy) {
+      const Cosines c = cosines(ns, wo, wi);
+      V3 f;
+      evaluate(d, bsdf, c, f, next_bsdf_pdf);
+      goes_on = hn::And(goes_on, hn::And(hn::Gt(c.nv, zero), hn::Gt(next_bsdf_pdf, zero)));
+      next_throughput = throughput * ((f * c.nl) / next_bsdf_pdf);
+    } else {
+      next_throughput = throughput * albedo;
+      next_bsdf_pdf = hn::Mul(cos_surface, inv_pi);
+    }
     if (settings.roulette) {
       V survive = largest(next_throughput.x, next_throughput.y, next_throughput.z);
       const V one = hn::Set(d, 1.0f), floor = hn::Set(d, 0.05f);
@@ -131,7 +197,7 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
       next_throughput = next_throughput / survive;
     }
     store3(d, next_throughput, &l.next_throughput[k]);
-    hn::StoreU(hn::Mul(cos_surface, inv_pi), d, &l.next_bsdf_pdf[k]);
+    hn::StoreU(next_bsdf_pdf, d, &l.next_bsdf_pdf[k]);
     store3(d, offset_origin(d, p, ng, wi, magnitude), &l.next_origin[k]);
     store3(d, wi, &l.next_direction[k]);
     hn::StoreU(hn::BitCast(di, hn::VecFromMask(d, goes_on)), di, &l.goes_on[k]);
@@ -154,11 +220,13 @@ constexpr size_t padding = 64 / sizeof(float);
 
 void ScatterLanes::resize(size_t n) {
   const size_t padded = (n + padding - 1) / padding * padding;
-  for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &light_wi, &light_position,
+  for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &wo, &f0, &light_wi, &light_position,
                   &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,
                   &next_direction, &next_throughput})
     v->resize(padded);
-  for (auto* v : {&magnitude, &light_pdf, &shadow_t_max, &next_bsdf_pdf}) v->resize(padded);
+  for (auto* v : {&magnitude, &metallic, &alpha, &f90, &specular_probability, &light_pdf, &shadow_t_max,
+                  &next_bsdf_pdf})
+    v->resize(padded);
   choices.resize(padded);
   for (auto* v : {&light_delta, &light_infinite, &casts_shadow, &goes_on}) v->resize(padded);
 }

@@ -1,9 +1,10 @@
 // What happens at the vertices where paths scatter, a vector of paths at a time: the light
-// sample's contribution and its shadow ray, then the cosine-distributed BSDF direction, the
-// throughput, Russian roulette and the ray the path leaves by. Written with Google Highway in
-// scatter.cpp and dispatched at run time to the CPU's instruction set; every lane computes,
+// sample's contribution and its shadow ray, then the BSDF direction, the throughput, Russian
+// roulette and the ray the path leaves by. Written with Google Highway in scatter.cpp and
+// dispatched at run time to the CPU's instruction set; every lane computes,
 // operation for operation, what the scalar formulas it stands for give (integrator.h's, with
-// path_vertex.h's offsets, warps.h's frame), so the width of the vectors changes no bit.
+// path_vertex.h's offsets, warps.h's frame, bsdf.h's BRDF), so the width of the vectors
+// changes no bit.
 #pragma once
 
 #include <cstdint>
@@ -18,15 +19,20 @@ namespace pmj {
 // One entry per scattering vertex, field by field: the arrays the kernel reads a vector at a
 // time. The caller sizes every array to the vertex count.
 struct ScatterLanes {
-  // The vertex.
+  // The vertex; albedo is the base colour.
   std::vector<glm::vec3> p, ng, facing, shading_normal, albedo, throughput;
   std::vector<float> magnitude;
+  // Its BRDF beyond the base colour (render/bsdf.h's SurfaceBsdf, when glossy), and the
+  // direction the path arrived from, unit, away from the vertex.
+  std::vector<glm::vec3> wo, f0;
+  std::vector<float> metallic, alpha, f90, specular_probability;
   // Its light sample (when lights are sampled), as render/lights.h's LightSample gives it;
   // the flags are 0 or -1 (every bit set).
   std::vector<glm::vec3> light_wi, light_position, light_radiance;
   std::vector<float> light_pdf;
   std::vector<int32_t> light_delta, light_infinite;
-  // Its BSDF direction about +z (cosine_hemisphere of the bsdf dimension's point), and the
+  // Its BSDF direction about +z in the shading frame (bsdf.h's sample_bsdf of the bsdf
+  // dimension's point; cosine_hemisphere of it where every surface is Lambertian), and the
   // choices point, whose y decides roulette.
   std::vector<glm::vec3> local_direction;
   std::vector<Point2> choices;
@@ -44,6 +50,7 @@ struct ScatterLanes {
 };
 
 struct ScatterSettings {
+  bool glossy;          // the metallic-roughness BRDF (bsdf.h); else every vertex is Lambertian
   bool samples_lights;  // a light sample per vertex, in the light_* fields
   bool mis_weights;     // weigh it by the power heuristic (else it takes the full weight)
   bool samples_bsdf;    // sample a direction to go on in

@@ -16,18 +16,29 @@
 
 namespace pmj {
 
-// A texture reference: which texture, through which set of texture coordinates.
+// A texture reference: which texture, through which set of texture coordinates, and the
+// affine map of KHR_texture_transform applied to them (on (u, v, 1)).
 struct TextureSlot {
   int texture = -1;  // none
   int uv_set = 0;
+  bool transformed = false;
+  glm::mat3 transform{1.0f};
 };
 
+// glTF 2.0's metallic-roughness material (render/bsdf.h has its BRDF), with
+// KHR_materials_specular's factors for the dielectric's specular layer. specular = 0 and
+// metallic = 0 leave a Lambertian surface of reflectance `albedo`.
 struct Material {
   std::string name;
-  glm::vec3 albedo{0.8f};    // Lambertian reflectance (glTF base colour factor)
+  glm::vec3 albedo{0.8f};    // base colour factor
+  float metallic = 0.0f, roughness = 1.0f;     // factors
+  float specular = 1.0f;                       // KHR_materials_specular specularFactor
+  glm::vec3 specular_colour{1.0f};             // its specularColorFactor
   glm::vec3 emission{0.0f};  // emitted radiance of the front face (factor x strength)
-  TextureSlot albedo_texture, emission_texture;  // multiply the factors
+  // Multiply the factors: base colour and emission (sRGB), metallic (B) and roughness (G).
+  TextureSlot albedo_texture, emission_texture, metallic_roughness_texture;
   bool emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+  bool lambertian() const { return metallic == 0 && specular == 0; }
 };
 
 // Where normalised shutter time `time` falls among `count` >= 2 motion steps spread evenly
@@ -138,6 +149,9 @@ struct Scene {
     return !camera.steps.empty();
   }
   // Whether anything emits: an emissive material, a punctual light or an environment.
+  bool lambertian() const {
+    return std::all_of(materials.begin(), materials.end(), [](const Material& m) { return m.lambertian(); });
+  }
   bool lit() const {
     for (const Mesh& m : meshes)
       if (materials[m.material].emissive()) return true;
@@ -151,6 +165,7 @@ inline glm::vec3 surface_colour(const Scene& scene, const Mesh& mesh, glm::uvec3
   if (slot.texture < 0) return factor;
   const auto& uv = mesh.uvs[slot.uv_set];
   glm::vec2 st = (1 - u - v) * uv[tri.x] + u * uv[tri.y] + v * uv[tri.z];
+  if (slot.transformed) st = glm::vec2(slot.transform * glm::vec3(st, 1.0f));
   return factor * scene.textures[slot.texture].lookup(st);
 }
 

@@ -44,6 +44,7 @@ struct Frame {
     t = {b, sign + n.y * n.y * a, -n.y};
   }
   glm::vec3 to_world(glm::vec3 v) const { return v.x * s + v.y * t + v.z * n; }
+  glm::vec3 to_local(glm::vec3 v) const { return {glm::dot(v, s), glm::dot(v, t), glm::dot(v, n)}; }
 };
 
 }  // namespace pmj

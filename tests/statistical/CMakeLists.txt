@@ -13,7 +13,7 @@ set(script_tests)
 # Each scene against its reference image (tests/references/, from scripts/make_references.py);
 # the comparator must also catch a scene broken on purpose.
 set(reference_failures ${CMAKE_CURRENT_BINARY_DIR}/reference-failures)
-foreach(scene cornell-box teapots-checker teapots-textured teapots-arealight dof motion-blur)
+foreach(scene cornell-box teapots-checker teapots-textured teapots-arealight dof motion-blur teapots-glossy teapots-sky)
   add_test(NAME reference.${scene}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} ${scene}
             --failure-dir ${reference_failures})
@@ -25,6 +25,10 @@ foreach(defect light camera)
             --bad ${defect} --failure-dir ${reference_failures})
   list(APPEND script_tests reference.detects_broken_${defect})
 endforeach()
+add_test(NAME reference.detects_broken_roughness
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.py $<TARGET_FILE:pmjtrace> ${PROJECT_SOURCE_DIR} teapots-glossy
+          --bad roughness --failure-dir ${reference_failures})
+list(APPEND script_tests reference.detects_broken_roughness)
 
 # The seed's findings on the discontinuous scenes: pixel sampling (under two area lights, with
 # bounces), and the area light alone. Screen-space modes: the first samples' error moves to

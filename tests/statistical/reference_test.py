@@ -9,12 +9,13 @@ stratified sequence's error is far smaller, which would leave a wrong image room
 
 With --bad, the scene is first changed the way a bug would change it, and the check must
 fail: `light` makes every emitter 10% brighter, `camera` moves the camera sideways by two
-pixels. This tests the comparator itself.
+pixels, `roughness` makes every glossy surface 20% smoother. This tests the comparator
+itself.
 
 When the check fails, the image, the reference and the error image are left in
 --failure-dir.
 
-Usage: reference_test.py PMJTRACE REPOSITORY NAME [--bad light|camera] [--failure-dir DIR]
+Usage: reference_test.py PMJTRACE REPOSITORY NAME [--bad light|camera|roughness] [--failure-dir DIR]
 """
 
 import json
@@ -38,6 +39,11 @@ def break_scene(scene, how, height):
         for material in gltf.get("materials", []):
             if "emissiveFactor" in material:
                 material["emissiveFactor"] = [1.1 * c for c in material["emissiveFactor"]]
+    elif how == "roughness":
+        for material in gltf.get("materials", []):
+            pbr = material.get("pbrMetallicRoughness", {})
+            if "KHR_materials_specular" not in material.get("extensions", {}):
+                pbr["roughnessFactor"] = 0.8 * pbr.get("roughnessFactor", 1.0)
     else:
         node = next(n for n in gltf["nodes"] if "camera" in n)
         camera = gltf["cameras"][node["camera"]]["perspective"]
@@ -62,14 +68,15 @@ def render_and_check(args, work):
         break_scene(scene, args.bad, int(record["resolution"].split("x")[1]))
     image = work / f"{args.name}{'-' + args.bad if args.bad else ''}.exr"
     run_pmjtrace(args.pmjtrace, ["render", scene, "--res", record["resolution"], "--spp", SPP,
-                                 "--sequence", SEQUENCE, "--seed", SEED, "-o", image, *record["flags"]])
+                                 "--sequence", SEQUENCE, "--seed", SEED, "-o", image, *record["flags"]],
+                 cwd=args.repository)  # the flags name files (an --env map) as the repository does
     return check_image(args.pmjtrace, image, reference_image(args.repository, args.name),
                        ["--failure-dir", args.failure_dir])
 
 
 def main():
     parser = reference_test_parser(__doc__)
-    parser.add_argument("--bad", choices=["light", "camera"])
+    parser.add_argument("--bad", choices=["light", "camera", "roughness"])
     parser.add_argument("--failure-dir", type=Path, default=Path("reference-failures"))
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as work:

@@ -1,4 +1,4 @@
-// Writes small glTF 2.0 scenes for tests: triangle meshes with one material each, an
+// Writes small glTF 2.0 scenes for tests: triangle meshes with one Lambertian material each, an
 // optional camera, the buffer embedded as a data URI. The JSON is kept as text so that
 // tests can break it on purpose.
 #pragma once
@@ -162,8 +162,9 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
                   << factor.y << "," << factor.z << "]";
     if (!mat.emission_image.empty())
       material_json << R"(,"emissiveTexture":{"index":)" << texture(mat.emission_image, mat.wrap) << "}";
+    // Lambertian: glTF's dielectric without its specular layer.
     material_json << R"(,"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":)" << strength
-                  << "}}}";
+                  << R"(},"KHR_materials_specular":{"specularFactor":0}}})";
   }
   std::ostringstream json;
   json.precision(9);
@@ -204,7 +205,8 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
   if (texture_count)
     json << R"("images":[)" << images.str() << R"(],"textures":[)" << textures.str() << R"(],"samplers":[)"
          << samplers.str() << "],";
-  json << R"("extensionsUsed":["KHR_materials_emissive_strength")" << (lights.empty() ? "" : R"(,"KHR_lights_punctual")")
+  json << R"("extensionsUsed":["KHR_materials_emissive_strength","KHR_materials_specular")"
+       << (lights.empty() ? "" : R"(,"KHR_lights_punctual")")
        << "],";
   json << R"("accessors":[)" << accessors.str() << "],";
   json << R"("bufferViews":[)" << views.str() << "],";

@@ -1,6 +1,7 @@
 add_executable(pmjtrace_unit_tests
   test_allocation_bound.cpp
   test_batched_draws.cpp
+  test_bsdf.cpp
   test_bits.cpp
   test_blue_noise.cpp
   test_classes.cpp

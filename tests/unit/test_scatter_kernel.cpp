@@ -1,7 +1,8 @@
 // The vectorised scatter kernel gives, on every instruction set this CPU runs, exactly what
 // the scalar formulas it stands for give: the light sample's contribution and shadow ray
-// (path_vertex.h's shadow_ray, or one without end toward a light at infinity), the cosine-distributed direction in the shading frame
-// (warps.h), roulette and the offset origin.
+// (path_vertex.h's shadow_ray, or one without end toward a light at infinity), the direction
+// in the shading frame (warps.h), the Lambertian or the metallic-roughness BRDF's value,
+// density and weight (bsdf.h), roulette and the offset origin.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "render/bsdf.h"
 #include "render/integrator.h"
 #include "render/scatter.h"
 #include "samplers/batched_draws.h"
@@ -44,16 +46,23 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
   constexpr float inv_pi = std::numbers::inv_pi_v<float>;
   const PathVertex vertex{{}, l.p[k], l.ng[k], l.facing[k], 0.0f, l.magnitude[k]};
   const glm::vec3 ns = l.shading_normal[k], reflectance = l.albedo[k] * inv_pi;
+  const SurfaceBsdf bsdf{l.albedo[k], l.metallic[k], l.alpha[k], l.f0[k], l.f90[k]};
   Expected e{};
   if (s.samples_lights) {
     const glm::vec3 wi = l.light_wi[k];
     const float light_pdf = l.light_pdf[k], cos_surface = glm::dot(ns, wi);
     e.casts = light_pdf > 0 && cos_surface > 0 && glm::dot(wi, vertex.facing) > 0;
+    BsdfValue value{reflectance, cos_surface * inv_pi};
+    if (s.glossy) {
+      const BsdfCosines c = bsdf_cosines(ns, l.wo[k], wi);
+      e.casts = e.casts && c.nv > 0;
+      value = evaluate_bsdf(bsdf, l.specular_probability[k], c);
+    }
     if (e.casts) {
       e.shadow = l.light_infinite[k] ? ShadowRay{leaving(vertex, wi), wi, std::numeric_limits<float>::infinity()}
                                      : shadow_ray(vertex, wi, l.light_position[k]);
-      float weight = s.mis_weights && !l.light_delta[k] ? power_heuristic(light_pdf, cos_surface * inv_pi) : 1.0f;
-      e.contribution = weight * l.throughput[k] * reflectance * cos_surface * l.light_radiance[k] / light_pdf;
+      float weight = s.mis_weights && !l.light_delta[k] ? power_heuristic(light_pdf, value.pdf) : 1.0f;
+      e.contribution = weight * l.throughput[k] * value.f * cos_surface * l.light_radiance[k] / light_pdf;
     }
   }
   if (!s.samples_bsdf) return e;
@@ -61,6 +70,14 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
   float cos_surface = glm::dot(ns, wi);
   if (glm::dot(wi, vertex.facing) <= 0 || cos_surface <= 0) return e;
   glm::vec3 throughput = l.throughput[k] * l.albedo[k];
+  float pdf = cos_surface * inv_pi;
+  if (s.glossy) {
+    const BsdfCosines c = bsdf_cosines(ns, l.wo[k], wi);
+    const BsdfValue value = evaluate_bsdf(bsdf, l.specular_probability[k], c);
+    if (!(c.nv > 0 && value.pdf > 0)) return e;
+    throughput = l.throughput[k] * (value.f * c.nl / value.pdf);
+    pdf = value.pdf;
+  }
   if (s.roulette) {
     float survive = std::min(1.0f, std::max({throughput.x, throughput.y, throughput.z}));
     survive = std::max(survive, 0.05f);
@@ -68,7 +85,7 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
     throughput /= survive;
   }
   e.goes_on = true;
-  e.origin = leaving(vertex, wi), e.direction = wi, e.throughput = throughput, e.bsdf_pdf = cos_surface * inv_pi;
+  e.origin = leaving(vertex, wi), e.direction = wi, e.throughput = throughput, e.bsdf_pdf = pdf;
   return e;
 }
 
@@ -94,7 +111,17 @@ ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
     l.light_wi[k] = l.light_infinite[k] ? unit(rng) : glm::normalize(l.light_position[k] - l.p[k]);
     l.light_radiance[k] = glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 10.0f;
     l.light_pdf[k] = rng.below(8) == 0 ? 0.0f : uniform(rng) + 0.01f;
-    l.local_direction[k] = cosine_hemisphere({uniform(rng), uniform(rng)});
+    // Materials from Lambertian to mirror-like metal, seen from either side of the shading
+    // normal; their directions from the mixture they sample.
+    l.wo[k] = rng.below(5) == 0 ? unit(rng) : glm::normalize(l.shading_normal[k] + unit(rng));
+    const float metallic = rng.below(3) == 0 ? 0.0f : uniform(rng), specular = rng.below(4) == 0 ? 0.0f : uniform(rng);
+    const SurfaceBsdf bsdf = surface_bsdf(l.albedo[k], metallic, uniform(rng), specular,
+                                          glm::vec3(uniform(rng), uniform(rng), uniform(rng)) * 2.0f);
+    l.metallic[k] = bsdf.metallic, l.alpha[k] = bsdf.alpha, l.f0[k] = bsdf.f0, l.f90[k] = bsdf.f90;
+    const glm::vec3 wo_local = Frame(l.shading_normal[k]).to_local(l.wo[k]);
+    l.specular_probability[k] = specular_probability(bsdf, wo_local.z);
+    l.local_direction[k] = wo_local.z > 0 ? sample_bsdf(bsdf, l.specular_probability[k], wo_local, {uniform(rng), uniform(rng)})
+                                          : cosine_hemisphere({uniform(rng), uniform(rng)});
     l.choices[k] = {uniform(rng), uniform(rng)};
   }
   return l;
@@ -111,8 +138,10 @@ TEST(ScatterKernel, MatchesTheScalarFormulasOnEveryInstructionSet) {
   ASSERT_GE(targets.size(), 2u);  // a vector target and the one-lane fallback at least
   for (int64_t target : targets) {
     batched::use_target(target);
-    for (const ScatterSettings s : {ScatterSettings{true, true, true, true}, ScatterSettings{true, false, false, false},
-                                    ScatterSettings{false, false, true, false}}) {
+    for (const bool glossy : {false, true})
+    for (const ScatterSettings s : {ScatterSettings{glossy, true, true, true, true},
+                                    ScatterSettings{glossy, true, false, false, false},
+                                    ScatterSettings{glossy, false, false, true, false}}) {
       SplitMix64 rng(uint64_t(target) * 7 + 1);
       const size_t n = 301;  // not a multiple of any vector width
       ScatterLanes l = random_lanes(rng, n);

@@ -2,6 +2,9 @@
 // scene's image decoder, and their use by materials and lights.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "render/gltf_scene.h"
@@ -128,6 +131,50 @@ TEST_F(TexturedScene, LightSamplesReadTheEmissionTexture) {
       glm::vec2 uv(l.position.x, 1.0f - l.position.y);
       EXPECT_NEAR(l.radiance.x, 2.0f * t.lookup(uv).x, 1e-5f) << a << ", " << b;
     }
+}
+
+// KHR_texture_transform, as the extension's example gives it: offset (0, 1), a quarter turn
+// and half the scale read the lower left quadrant turned clockwise; texCoord overrides.
+TEST_F(TexturedScene, TextureTransform) {
+  dir.file("tex.img", "TESTIMG 1 1 3  1 1 1");
+  std::string json;
+  {
+    std::ifstream in(scene("tex.img"));
+    json.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string transform =
+      R"({"index":0,"extensions":{"KHR_texture_transform":{"offset":[0,1],"rotation":1.57079632679,"scale":[0.5,0.5]}}})";
+  const size_t at = json.find(R"("baseColorTexture":{"index":0})");
+  ASSERT_NE(at, std::string::npos);
+  json.replace(at, std::string(R"("baseColorTexture":{"index":0})").size(), R"("baseColorTexture":)" + transform);
+  Scene s = load(dir.file("transformed.gltf", json));
+  const TextureSlot& slot = s.materials[s.meshes[0].material].albedo_texture;
+  ASSERT_TRUE(slot.transformed);
+  EXPECT_FALSE(s.materials[s.meshes[0].material].emission_texture.transformed);
+  auto at_uv = [&](glm::vec2 uv) { return glm::vec2(slot.transform * glm::vec3(uv, 1.0f)); };
+  for (auto [from, to] : {std::pair{glm::vec2(0, 0), glm::vec2(0, 1)}, {glm::vec2(1, 0), glm::vec2(0, 0.5f)},
+                          {glm::vec2(0, 1), glm::vec2(0.5f, 1)}, {glm::vec2(1, 1), glm::vec2(0.5f, 0.5f)}}) {
+    EXPECT_NEAR(at_uv(from).x, to.x, 1e-6f) << from.x << ", " << from.y;
+    EXPECT_NEAR(at_uv(from).y, to.y, 1e-6f) << from.x << ", " << from.y;
+  }
+  EXPECT_TRUE(std::none_of(warnings.begin(), warnings.end(),
+                           [](const std::string& w) { return w.find("KHR_texture_transform") != std::string::npos; }));
+
+  for (const auto& [bad, message] :
+       {std::pair{std::string(R"({"offset":[0]})"), "offset must be two numbers"},
+        {std::string(R"({"rotation":"x"})"), "rotation must be a finite number"},
+        {std::string(R"({"scale":[1,1e39]})"), "scale must be finite"},
+        {std::string(R"({"texCoord":9})"), "texCoord 9 out of range"}}) {
+    std::string broken = json;
+    const std::string good = R"({"offset":[0,1],"rotation":1.57079632679,"scale":[0.5,0.5]})";
+    broken.replace(broken.find(good), good.size(), bad);
+    try {
+      load(dir.file("bad.gltf", broken));
+      ADD_FAILURE() << "loaded with " << bad;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(TexturedScene, MissingImageWarnsAndUsesTheFactor) {
