@@ -81,7 +81,14 @@ class Loader {
       out.roughness = unit_factor(pbr.roughnessFactor, name + " roughnessFactor");
       out.metallic_roughness_texture =
           texture_slot(pbr.metallicRoughnessTexture, name + " metallicRoughnessTexture", scene, Encoding::linear);
-      if (m.normalTexture.index >= 0) warn(name + ": normalTexture is ignored");
+      if (m.normalTexture.index >= 0) {
+        tinygltf::TextureInfo info;
+        info.index = m.normalTexture.index, info.texCoord = m.normalTexture.texCoord;
+        info.extensions = m.normalTexture.extensions;
+        out.normal_texture = texture_slot(info, name + " normalTexture", scene, Encoding::linear);
+        out.normal_scale = float(m.normalTexture.scale);
+        if (!std::isfinite(out.normal_scale)) fail(name + " normalTexture: scale must be finite");
+      }
       if (m.occlusionTexture.index >= 0) warn(name + ": occlusionTexture is ignored");
       out.emission_texture = texture_slot(m.emissiveTexture, name + " emissiveTexture", scene, Encoding::srgb);
       if (m.alphaMode != "OPAQUE") warn(name + ": alphaMode " + m.alphaMode + " is ignored (opaque)");
@@ -670,7 +677,7 @@ class Loader {
     if (prim.material < 0 || prim.material >= int(scene.materials.size())) return;
     const Material& m = scene.materials[prim.material];
     int sets = 0;
-    for (TextureSlot slot : {m.albedo_texture, m.emission_texture, m.metallic_roughness_texture})
+    for (TextureSlot slot : {m.albedo_texture, m.emission_texture, m.metallic_roughness_texture, m.normal_texture})
       if (slot.texture >= 0) sets = std::max(sets, slot.uv_set + 1);
     out.uvs.resize(sets);
     for (int set = 0; set < sets; ++set) {
@@ -803,7 +810,39 @@ class Loader {
       if (out.triangles.empty()) continue;
       if (prim.material >= int(scene.materials.size()) - 1) fail(name + ": material " + std::to_string(prim.material) + " does not exist");
       out.material = prim.material >= 0 ? uint32_t(prim.material) : default_material_;
+      if (const TextureSlot& map = scene.materials[out.material].normal_texture; map.texture >= 0)
+        tangent_frames(prim, name, worlds[0], flips, out.uvs[size_t(map.uv_set)], out);
       scene.meshes.push_back(std::move(out));
+    }
+  }
+
+  // The tangent frame a normal map is read in, per vertex: from TANGENT (xyz transformed as
+  // positions are, w the bitangent's handedness against NORMAL), or else from the texture
+  // coordinates, each triangle's directions of increasing u and v summed over the triangles
+  // around the vertex (Lengyel's construction; the shading normal orthonormalises them).
+  void tangent_frames(const tinygltf::Primitive& prim, const std::string& name, const glm::mat4& world, bool flips,
+                      const std::vector<glm::vec2>& uvs, Mesh& out) {
+    const size_t n = out.positions.size();
+    out.tangents.assign(n, glm::vec3(0.0f));
+    out.bitangents.assign(n, glm::vec3(0.0f));
+    if (auto tangent = prim.attributes.find("TANGENT"); tangent != prim.attributes.end() && !out.normals.empty()) {
+      const std::vector<float> t = floats(tangent->second, name + " TANGENT", 4);
+      if (t.size() != 4 * n) fail(name + ": TANGENT and POSITION counts differ");
+      for (size_t i = 0; i < n; ++i) {
+        out.tangents[i] = glm::mat3(world) * glm::vec3(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
+        const float handedness = (t[4 * i + 3] < 0) != flips ? -1.0f : 1.0f;
+        out.bitangents[i] = handedness * glm::cross(out.normals[i], out.tangents[i]);
+      }
+      return;
+    }
+    for (const glm::uvec3& tri : out.triangles) {
+      const glm::vec3 e1 = out.positions[tri.y] - out.positions[tri.x], e2 = out.positions[tri.z] - out.positions[tri.x];
+      const glm::vec2 d1 = uvs[tri.y] - uvs[tri.x], d2 = uvs[tri.z] - uvs[tri.x];
+      const float det = d1.x * d2.y - d2.x * d1.y;
+      if (!(std::abs(det) > 0)) continue;  // no texture variation here: the vertex's other triangles decide
+      const glm::vec3 t = (e1 * d2.y - e2 * d1.y) / det, b = (e2 * d1.x - e1 * d2.x) / det;
+      if (!std::isfinite(t.x + t.y + t.z + b.x + b.y + b.z)) continue;
+      for (uint32_t v : {tri.x, tri.y, tri.z}) out.tangents[v] += t, out.bitangents[v] += b;
     }
   }
 

@@ -30,6 +30,7 @@
 #include "render/ray_tracer.h"
 #include "render/scatter.h"
 #include "render/scene.h"
+#include "render/shading_normal.h"
 #include "render/warps.h"
 #include "sampling/dimensions.h"
 
@@ -209,12 +210,8 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       }
       if (!reflects(bsdf)) continue;
       // The shading frame faces the incoming ray, as the vertex's facing normal does.
-      glm::vec3 ns = vertex.facing;
-      if (!mesh.normals.empty()) {
-        glm::vec3 m = (1 - hit.u - hit.v) * mesh.normal(tri.x, path.time) + hit.u * mesh.normal(tri.y, path.time) +
-                      hit.v * mesh.normal(tri.z, path.time);
-        if (glm::dot(m, m) > 0) ns = glm::normalize(glm::dot(m, vertex.facing) < 0 ? -m : m);
-      }
+      const glm::vec3 ns =
+          shading_normal(view.scene, mesh, material, tri, hit.u, hit.v, path.time, vertex.ng, vertex.facing);
       b.scattering_paths_[scattering] = b.active_[k];
       lanes.p[scattering] = vertex.p, lanes.ng[scattering] = vertex.ng, lanes.facing[scattering] = vertex.facing;
       lanes.magnitude[scattering] = vertex.magnitude;

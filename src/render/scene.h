@@ -37,6 +37,9 @@ struct Material {
   glm::vec3 emission{0.0f};  // emitted radiance of the front face (factor x strength)
   // Multiply the factors: base colour and emission (sRGB), metallic (B) and roughness (G).
   TextureSlot albedo_texture, emission_texture, metallic_roughness_texture;
+  // A tangent-space normal map (linear, 2 texel - 1), its x and y scaled by normal_scale.
+  TextureSlot normal_texture;
+  float normal_scale = 1.0f;
   bool emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
   bool lambertian() const { return metallic == 0 && specular == 0; }
 };
@@ -67,6 +70,9 @@ struct Mesh {
   uint32_t material = 0;
   std::vector<std::vector<glm::vec2>> uvs;
   std::vector<std::vector<glm::vec3>> steps, normal_steps;  // empty when static
+  // Where the material has a normal map: per vertex, the directions of increasing u and v of
+  // its texture coordinates (at shutter open), unnormalised: the tangent frame's axes.
+  std::vector<glm::vec3> tangents, bitangents;
 
   bool moving() const { return !steps.empty(); }
   glm::vec3 vertex(uint32_t i, float time) const {

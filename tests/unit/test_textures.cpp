@@ -9,6 +9,7 @@
 
 #include "render/gltf_scene.h"
 #include "render/lights.h"
+#include "render/shading_normal.h"
 #include "support/gltf_builder.h"
 
 namespace pmj {
@@ -173,6 +174,56 @@ TEST_F(TexturedScene, TextureTransform) {
       ADD_FAILURE() << "loaded with " << bad;
     } catch (const SceneError& e) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A normal map bends the shading normal in the frame of the texture coordinates: the quad's
+// u runs along +x and its v along -y, so a texel tilted toward +u leans the normal toward +x,
+// one tilted toward +v toward -y; normalTexture's scale multiplies the tilt; the back face
+// shows the same relief, turned.
+TEST_F(TexturedScene, NormalMapBendsTheShadingNormal) {
+  const float a = 0.5f;
+  struct Case {
+    glm::vec3 texel;
+    float scale;
+    glm::vec3 expected;
+  };
+  for (const Case& c : {Case{{0.5f, 0.5f, 1.0f}, 1.0f, {0, 0, 1}},
+                        Case{{0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a)}, 1.0f, {std::sin(a), 0, std::cos(a)}},
+                        Case{{0.5f, 0.5f + 0.5f * std::sin(a), 0.5f + 0.5f * std::cos(a)}, 1.0f, {0, -std::sin(a), std::cos(a)}},
+                        Case{{0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a)}, 2.0f,
+                             glm::normalize(glm::vec3(2 * std::sin(a), 0, std::cos(a)))}}) {
+    dir.file("normal.img", "TESTIMG 1 1 3  " + std::to_string(c.texel.x) + " " + std::to_string(c.texel.y) + " " +
+                               std::to_string(c.texel.z));
+    dir.file("tex.img", "TESTIMG 1 1 3  1 1 1");
+    std::string json;
+    {
+      std::ifstream in(scene("tex.img"));
+      json.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    // The builder's two textures (images 0 and 1) and a third, the normal map.
+    auto replace = [&](const std::string& from, const std::string& to) {
+      const size_t at = json.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      json.replace(at, from.size(), to);
+    };
+    replace(R"(],"textures":[)", R"(,{"uri":"normal.img"}],"textures":[)");
+    replace(R"(],"samplers":[)", R"(,{"source":2,"sampler":0}],"samplers":[)");
+    replace(R"({"name":"material0",)",
+            R"({"name":"material0","normalTexture":{"index":2,"scale":)" + std::to_string(c.scale) + "},");
+    Scene s = load(dir.file("normal.gltf", json));
+    ASSERT_TRUE(warnings.empty()) << warnings[0];
+    const Mesh& mesh = s.meshes[0];
+    const Material& m = s.materials[mesh.material];
+    ASSERT_GE(m.normal_texture.texture, 0);
+    ASSERT_EQ(mesh.tangents.size(), mesh.positions.size());
+    const glm::vec3 ng(0, 0, 1);
+    for (glm::vec2 uv : {glm::vec2(0.2f, 0.3f), glm::vec2(0.6f, 0.1f)}) {
+      const glm::vec3 front = shading_normal(s, mesh, m, mesh.triangles[0], uv.x, uv.y, 0.0f, ng, ng);
+      const glm::vec3 back = shading_normal(s, mesh, m, mesh.triangles[0], uv.x, uv.y, 0.0f, ng, -ng);
+      EXPECT_NEAR(glm::distance(front, c.expected), 0.0f, 1e-5f) << c.texel.x << " " << c.texel.y << " " << c.scale;
+      EXPECT_NEAR(glm::distance(back, -c.expected), 0.0f, 1e-5f);
     }
   }
 }
