@@ -1,9 +1,9 @@
 // A unidirectional path tracer for glTF's metallic-roughness surfaces (render/bsdf.h; the
 // Lambertian ones on a faster path of their own) lit by one-sided Lambertian area lights,
-// punctual lights and an environment: next-event estimation and BSDF sampling,
-// combined by multiple importance sampling with the power heuristic (light sampling alone at
-// the last vertex; punctual lights, which no direction finds, by light sampling alone), and
-// Russian roulette past a configurable depth.
+// punctual lights and an environment: next-event estimation and BSDF sampling, combined by
+// multiple importance sampling with the power heuristic (light sampling alone at a Lambertian
+// scene's last vertex; punctual lights, which no direction finds, by light sampling alone),
+// and Russian roulette past a configurable depth.
 //
 // Paths advance as a wavefront, one segment at a time: the rays of every live path are traced
 // together in Embree's packets, the hits are shaded, their shadow rays traced together, and
@@ -150,9 +150,12 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
   for (int segments = 1; !b.active_.empty(); ++segments) {
     const uint32_t bounce = uint32_t(segments - 1);
     // At the last vertex a BSDF direction could only find an emitter, which light sampling
-    // finds alone, by solid angle nearly in proportion to the integrand: there the light
-    // sample takes the full weight and the path ends, one closest-hit ray short.
-    const bool last = segments + 1 == settings.max_segments;
+    // finds alone, by solid angle nearly in proportion to the integrand where the surface is
+    // Lambertian: there the light sample takes the full weight and the path ends, one
+    // closest-hit ray short. A glossy lobe is far from proportional to the light's solid
+    // angle (light sampling alone there gave pmj02 fireflies of 5x the RMSE on
+    // teapots-glossy), so glossy scenes weigh both strategies at every vertex.
+    const bool last = segments + 1 == settings.max_segments && !glossy;
 
     b.rays_.resize(b.active_.size());
     b.hits_.resize(b.active_.size());
