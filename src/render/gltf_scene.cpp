@@ -74,6 +74,7 @@ class Loader {
       std::string name = "material " + std::to_string(i) + (m.name.empty() ? "" : " '" + m.name + "'");
       Material out;
       out.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+      out.specular = 1.0f;  // glTF's dielectric has its specular layer unless KHR_materials_specular says otherwise
       const auto& pbr = m.pbrMetallicRoughness;
       out.albedo = finite_colour(pbr.baseColorFactor, name + " baseColorFactor");
       out.albedo_texture = texture_slot(pbr.baseColorTexture, name + " baseColorTexture", scene, Encoding::srgb);
@@ -115,6 +116,7 @@ class Loader {
     fallback.name = "glTF default material";
     fallback.albedo = glm::vec3(1.0f);
     fallback.metallic = 1.0f;
+    fallback.specular = 1.0f;
     scene.materials.push_back(fallback);
   }
 

@@ -27,12 +27,13 @@ struct TextureSlot {
 
 // glTF 2.0's metallic-roughness material (render/bsdf.h has its BRDF), with
 // KHR_materials_specular's factors for the dielectric's specular layer. specular = 0 and
-// metallic = 0 leave a Lambertian surface of reflectance `albedo`.
+// metallic = 0 leave a Lambertian surface of reflectance `albedo`, as a material built here
+// is by default; the glTF loader starts from glTF's own defaults (specular 1).
 struct Material {
   std::string name;
   glm::vec3 albedo{0.8f};    // base colour factor
   float metallic = 0.0f, roughness = 1.0f;     // factors
-  float specular = 1.0f;                       // KHR_materials_specular specularFactor
+  float specular = 0.0f;                       // KHR_materials_specular specularFactor
   glm::vec3 specular_colour{1.0f};             // its specularColorFactor
   glm::vec3 emission{0.0f};  // emitted radiance of the front face (factor x strength)
   // Multiply the factors: base colour and emission (sRGB), metallic (B) and roughness (G).
