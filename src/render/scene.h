@@ -156,8 +156,10 @@ struct Scene {
     return !camera.steps.empty();
   }
   // Whether anything emits: an emissive material, a punctual light or an environment.
+  // Whether every surface is Lambertian (materials no mesh uses, such as the loader's
+  // default material, do not count).
   bool lambertian() const {
-    return std::all_of(materials.begin(), materials.end(), [](const Material& m) { return m.lambertian(); });
+    return std::all_of(meshes.begin(), meshes.end(), [&](const Mesh& m) { return materials[m.material].lambertian(); });
   }
   bool lit() const {
     for (const Mesh& m : meshes)
