@@ -30,9 +30,12 @@ oiiotool --info -v "$work/resumed.exr" | grep -q 'pmjtrace.spp: 64' || fail "res
 render --spp 4 --png "$work/preview.png" -o "$work/p.exr" || fail "render with --png"
 [ -s "$work/preview.png" ] || fail "no PNG preview"
 
-# Every shipped scene loads and renders without a warning.
+# Every shipped scene loads and renders without a warning: with its environment map, a
+# NAME.hdr beside it, where it has one.
 for shipped in "$(dirname "$scene")"/*.gltf; do
-  "$pmjtrace" render "$shipped" --res 16x12 --spp 1 -o "$work/shipped.exr" 2> "$work/log" \
+  lighting=()
+  [ -e "${shipped%.gltf}.hdr" ] && lighting=(--env "${shipped%.gltf}.hdr")
+  "$pmjtrace" render "$shipped" "${lighting[@]}" --res 16x12 --spp 1 -o "$work/shipped.exr" 2> "$work/log" \
     || fail "$shipped does not render: $(cat "$work/log")"
   grep -q warning "$work/log" && fail "$shipped warns: $(grep warning "$work/log")"
 done
