@@ -18,7 +18,6 @@ class Distribution1D {
  public:
   explicit Distribution1D(std::span<const float> values);
 
-  size_t size() const { return values_.size(); }
   // The sum of the values over n: the integral of the unnormalised function.
   double integral() const { return integral_; }
   // The point for u in [0,1), below 1, and the piece it lies in.
