@@ -146,12 +146,14 @@ class Document:
         """A Lambertian material (glTF's dielectric without its specular layer:
         KHR_materials_specular's specularFactor 0); with metallic (0 to 1), glTF's
         metallic-roughness material of that roughness, specular layer included; with emission
-        (colour, strength), a black emitter: it reflects nothing."""
+        (colour, strength), a black emitter: it reflects nothing. Double-sided: both faces
+        reflect (an emitter's light leaves its front face only)."""
         base = colour if emission is None else (0.0, 0.0, 0.0)
         material = {"name": name,
                     "pbrMetallicRoughness": {"baseColorFactor": [*base, 1.0],
                                              "metallicFactor": float(metallic or 0.0),
-                                             "roughnessFactor": float(roughness)}}
+                                             "roughnessFactor": float(roughness)},
+                    "doubleSided": True}
         extensions = {}
         if metallic is None:
             extensions["KHR_materials_specular"] = {"specularFactor": 0.0}

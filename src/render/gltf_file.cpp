@@ -174,6 +174,18 @@ void check_buffer_views(const tinygltf::Model& model, const std::string& path) {
 
 }  // namespace
 
+std::string unsupported_extension_warning(const std::string& extension) {
+  const std::string head = "uses the extension " + extension + ", which pmjtrace does not support: ";
+  auto starts = [&](const char* prefix) { return extension.rfind(prefix, 0) == 0; };
+  if (starts("KHR_materials_"))
+    return head + "its materials are rendered without it, as their core metallic-roughness";
+  if (extension == "KHR_texture_basisu" || starts("EXT_texture_") || starts("MSFT_texture_"))
+    return head + "textures use their core fallback image, and a texture without one is left out";
+  if (extension == "KHR_draco_mesh_compression" || extension == "EXT_meshopt_compression")
+    return head + "its primitives are read from their uncompressed fallback";
+  return head + "ignored, with what falls back on it";
+}
+
 std::string clipped(const std::string& text, size_t limit) {
   if (text.size() <= limit) return text;
   return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " characters)";
@@ -230,8 +242,7 @@ GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warn
       warnings.push_back(path + ": " + clipped(clipped_words(line), 400));
   for (const auto& extension : model.extensionsUsed)
     if (!supported_extensions.contains(extension))
-      warnings.push_back(path + ": uses the extension " + clipped(extension) +
-                         ", which pmjtrace does not support: ignored, with what falls back on it");
+      warnings.push_back(path + ": " + unsupported_extension_warning(clipped(extension)));
   check_buffer_views(model, path);
   return {std::move(model), access.content.digest()};
 }

@@ -28,7 +28,12 @@ struct GltfFile {
   std::string content_hash;
 };
 
-// Throws SceneError naming `path` and what is wrong. `warnings` gains tinygltf's warnings.
+// The one warning for an extension the file declares in extensionsUsed and pmjtrace does not
+// support: what is rendered instead. Where the extension is met, nothing more is said.
+std::string unsupported_extension_warning(const std::string& extension);
+
+// Throws SceneError naming `path` and what is wrong. `warnings` gains tinygltf's warnings,
+// and one for each unsupported extension in extensionsUsed.
 GltfFile read_gltf_model(const std::string& path, std::vector<std::string>& warnings);
 
 // The bytes of a regular file of at most max_file_bytes into `out`: "" on success, else why

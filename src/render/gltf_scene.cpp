@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -60,6 +61,14 @@ class Loader {
       warnings_.push_back(text);
   }
 
+  // An unsupported extension met on an object: read_gltf_model has warned once of each the
+  // file declares; one that it does not declare (as glTF requires) is warned of once here.
+  void unsupported(const std::string& extension, const std::string& where) {
+    const auto& used = model_.extensionsUsed;
+    if (std::find(used.begin(), used.end(), extension) != used.end() || !undeclared_.insert(extension).second) return;
+    warn(where + ": " + unsupported_extension_warning(clipped(extension)) + " (nor does the file list it in extensionsUsed)");
+  }
+
   void read_model() {
     GltfFile file = read_gltf_model(path_, warnings_);
     model_ = std::move(file.model);
@@ -92,7 +101,8 @@ class Loader {
       }
       if (m.occlusionTexture.index >= 0) warn(name + ": occlusionTexture is ignored");
       out.emission_texture = texture_slot(m.emissiveTexture, name + " emissiveTexture", scene, Encoding::srgb);
-      if (m.alphaMode != "OPAQUE") warn(name + ": alphaMode " + m.alphaMode + " is ignored (opaque)");
+      read_alpha(m, name, out);
+      out.double_sided = m.doubleSided;
       float strength = 1.0f;
       for (const auto& [ext, value] : m.extensions) {
         if (ext == "KHR_materials_emissive_strength" && value.Has("emissiveStrength")) {
@@ -101,7 +111,7 @@ class Loader {
         } else if (ext == "KHR_materials_specular") {
           read_specular(value, name + " KHR_materials_specular", out);
         } else {
-          warn(name + ": extension " + ext + " is ignored");
+          unsupported(ext, name);
         }
       }
       out.emission = finite_colour(m.emissiveFactor, name + " emissiveFactor") * strength;
@@ -118,6 +128,22 @@ class Loader {
     fallback.metallic = 1.0f;
     fallback.specular = 1.0f;
     scene.materials.push_back(fallback);
+  }
+
+  // alphaMode: MASK cuts out where alpha < alphaCutoff; BLEND is taken as MASK at 0.5, which
+  // keeps every decision in the sequence module and the image free of a second noise.
+  void read_alpha(const tinygltf::Material& m, const std::string& name, Material& out) {
+    if (m.alphaMode == "OPAQUE") return;
+    if (m.alphaMode != "MASK" && m.alphaMode != "BLEND")
+      fail(name + ": alphaMode must be OPAQUE, MASK or BLEND, not '" + clipped(m.alphaMode) + "'");
+    out.masked = true;
+    const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
+    if (factor.size() != 4) fail(name + ": baseColorFactor needs 4 components");
+    out.alpha = unit_factor(factor[3], name + " baseColorFactor alpha");
+    if (m.alphaMode == "MASK") {
+      if (!(m.alphaCutoff >= 0)) fail(name + ": alphaCutoff must be non-negative, not " + number(m.alphaCutoff));
+      out.alpha_cutoff = float(m.alphaCutoff);
+    }
   }
 
   // A material factor in [0, 1], as glTF requires.
@@ -158,7 +184,7 @@ class Loader {
     TextureSlot slot{-1, info.texCoord};
     for (const auto& [ext, value] : info.extensions) {
       if (ext == "KHR_texture_transform") read_texture_transform(value, what + " KHR_texture_transform", slot);
-      else warn(what + ": extension " + ext + " is ignored");
+      else unsupported(ext, what);
     }
     if (slot.uv_set < 0 || slot.uv_set > 7) fail(what + ": texCoord " + std::to_string(slot.uv_set) + " out of range");
     auto cached = texture_of_.find({info.index, encoding});
@@ -204,11 +230,11 @@ class Loader {
     const auto& texture = model_.textures[texture_index];
     // KHR_texture_basisu, EXT_texture_webp and the like name another image; the texture's
     // own source, if any, is the fallback every viewer can read.
-    for (const auto& [ext, value] : texture.extensions)
-      warn(what + ": texture " + std::to_string(texture_index) + " extension " + ext + " is not supported; " +
-           (texture.source >= 0 ? "its fallback image is used" : "it has no fallback image"));
+    for (const auto& [ext, value] : texture.extensions) unsupported(ext, what + ": texture " + std::to_string(texture_index));
     if (texture.source < 0 || texture.source >= int(model_.images.size())) {
-      warn(what + ": texture " + std::to_string(texture_index) + " has no image; using the factor alone");
+      // An image in an extension's format only: that extension's warning says so.
+      if (texture.extensions.empty())
+        warn(what + ": texture " + std::to_string(texture_index) + " has no image; using the factor alone");
       return -1;
     }
     const auto& image = model_.images[texture.source];
@@ -239,17 +265,24 @@ class Loader {
     t.name = image_name;
     t.width = decoded.width;
     t.height = decoded.height;
-    // glTF colour textures are sRGB-encoded, others linear. Grey images (with or without
-    // alpha) give their one value to R, G and B; alpha is not read.
+    // glTF colour textures are sRGB-encoded, others linear; alpha is linear in both. Grey
+    // images (with or without alpha) give their one value to R, G and B.
     t.texels.resize(size_t(t.width) * t.height);
-    const bool grey = decoded.channels < 3;
-    for (size_t i = 0; i < t.texels.size(); ++i)
+    const bool grey = decoded.channels < 3, has_alpha = decoded.channels == 2 || decoded.channels == 4;
+    if (has_alpha) t.alpha.resize(t.texels.size());
+    auto texel = [&](size_t i, int c) {
+      const float v = decoded.values[i * decoded.channels + c];
+      if (!std::isfinite(v)) fail(image_name + ": texel " + std::to_string(i) + " is not finite");
+      return std::clamp(v, 0.0f, 1.0f);
+    };
+    for (size_t i = 0; i < t.texels.size(); ++i) {
       for (int c = 0; c < 3; ++c) {
-        float v = decoded.values[i * decoded.channels + (grey ? 0 : c)];
-        if (!std::isfinite(v)) fail(image_name + ": texel " + std::to_string(i) + " is not finite");
-        v = std::clamp(v, 0.0f, 1.0f);
+        const float v = texel(i, grey ? 0 : c);
         t.texels[i][c] = encoding == Encoding::srgb ? srgb_to_linear(v) : v;
       }
+      if (has_alpha) t.alpha[i] = texel(i, decoded.channels - 1);
+    }
+    if (std::all_of(t.alpha.begin(), t.alpha.end(), [](float a) { return a == 1.0f; })) t.alpha.clear();
     if (texture.sampler >= 0 && texture.sampler < int(model_.samplers.size())) {
       const auto& sampler = model_.samplers[texture.sampler];
       t.wrap_s = wrap_mode(sampler.wrapS);
@@ -762,7 +795,7 @@ class Loader {
                             model_.accessors[size_t(position->second)].bufferView >= 0;
       for (const auto& [ext, value] : prim.extensions) {
         if (!fallback) fail(name + ": is compressed with " + ext + ", which pmjtrace does not support");
-        warn(name + ": extension " + ext + " is not supported; its uncompressed fallback is used");
+        unsupported(ext, name);
       }
       Mesh out;
       out.name = mesh.name.empty() ? name : mesh.name;
@@ -898,6 +931,7 @@ class Loader {
   std::map<int, NodeTracks> animated_;  // node -> its animated properties
   std::vector<float> step_times_;       // animation times of the motion steps
   ImageDecoder decode_image_;
+  std::set<std::string> undeclared_;  // unsupported extensions met but not in extensionsUsed
   std::map<std::pair<int, Encoding>, int> texture_of_;  // glTF texture -> scene texture (or -1)
 };
 

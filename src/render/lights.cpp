@@ -206,7 +206,7 @@ LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float ti
     const glm::dvec3 d = sample_spherical_triangle(sphere, u), n(cross), origin(from);
     const double t = glm::dot(glm::dvec3(s.p0) - origin, n) / glm::dot(d, n);
     const glm::dvec3 x = origin + t * d;
-    if (material.emission_texture.texture >= 0) {  // its barycentrics, to read the texture
+    if (material.emission_texture.texture >= 0 || material.masked) {  // its barycentrics, to read textures
       const glm::dvec3 r = x - glm::dvec3(s.p0);
       const double n2 = glm::dot(n, n);
       b = {float(glm::dot(glm::cross(r, glm::dvec3(s.edge2)), n) / n2),
@@ -228,6 +228,8 @@ LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float ti
   const float cos_light = -glm::dot(normal, out.wi);
   if (!(cos_light > 0)) return out;
   out.pdf = pdf_area * distance2 / cos_light;
+  // A point in a cut-out emits nothing, as a ray through it finds nothing there.
+  if (!surface_present(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y)) return out;
   out.radiance = surface_colour(scene_, mesh, mesh.triangles[e.triangle], b.x, b.y, material.emission,
                                 material.emission_texture);
   return out;

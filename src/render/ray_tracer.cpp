@@ -55,6 +55,30 @@ int fill_lane(PacketRay& packet, int i, const Ray& ray) {
 
 constexpr Ray idle_lane{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), 0.0f, 0.0f};
 
+// Embree calls this for each candidate hit on a mesh whose material filters hits, in packets
+// of N lanes, for closest-hit and occlusion rays alike: a hit that is not there (on a back
+// face of a single-sided surface, or in a cut-out) is turned down and the ray goes on. Embree's
+// Ng is cross(v1 - v0, v2 - v0): the front face's side, counter-clockwise as in glTF.
+void filter_hits(const RTCFilterFunctionNArguments* args) {
+  const auto& [scene, mesh] = *static_cast<const SurfaceOf*>(args->geometryUserPtr);
+  const Material& material = scene->materials[mesh->material];
+  const unsigned n = args->N;
+  for (unsigned i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    if (!material.double_sided) {
+      const glm::vec3 d(RTCRayN_dir_x(args->ray, n, i), RTCRayN_dir_y(args->ray, n, i), RTCRayN_dir_z(args->ray, n, i));
+      const glm::vec3 ng(RTCHitN_Ng_x(args->hit, n, i), RTCHitN_Ng_y(args->hit, n, i), RTCHitN_Ng_z(args->hit, n, i));
+      if (glm::dot(d, ng) > 0) {
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    const glm::uvec3 tri = mesh->triangles[RTCHitN_primID(args->hit, n, i)];
+    if (!surface_present(*scene, *mesh, tri, RTCHitN_u(args->hit, n, i), RTCHitN_v(args->hit, n, i)))
+      args->valid[i] = 0;
+  }
+}
+
 }  // namespace
 
 std::string_view intersection_name(Intersection intersection) {
@@ -79,6 +103,7 @@ RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
   scene_ = rtcNewScene(device_);
   if (intersection == Intersection::watertight) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  filtered_.reserve(scene.meshes.size());  // Embree keeps pointers into it
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -97,6 +122,12 @@ RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
     if (!indices) embree_failed(device_, "allocating geometry");
     for (size_t i = 0; i < mesh.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+    if (scene.materials[mesh.material].filters_hits()) {
+      filtered_.push_back({&scene, &mesh});
+      rtcSetGeometryUserData(geometry, &filtered_.back());
+      rtcSetGeometryIntersectFilterFunction(geometry, filter_hits);
+      rtcSetGeometryOccludedFilterFunction(geometry, filter_hits);
+    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(scene_, geometry, unsigned(m));
     rtcReleaseGeometry(geometry);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
@@ -39,6 +40,14 @@ inline constexpr Intersection default_intersection = Intersection::fast;
 std::string_view intersection_name(Intersection intersection);
 std::optional<Intersection> parse_intersection(std::string_view name);
 
+// A mesh and the scene it belongs to, for Embree's filter functions.
+struct SurfaceOf {
+  const Scene* scene;
+  const Mesh* mesh;
+};
+
+// Traces the scene as it stands when constructed, and reads it while tracing (the
+// materials of meshes with cut-outs or single-sided faces): the scene must outlive it.
 class RayTracer {
  public:
   explicit RayTracer(const Scene& scene, Intersection intersection = default_intersection);
@@ -66,6 +75,7 @@ class RayTracer {
 
   RTCDevice device_;
   RTCScene scene_;
+  std::vector<SurfaceOf> filtered_;  // the meshes whose hits Embree asks about
   int packet_width_ = 4;
 };
 

@@ -41,8 +41,17 @@ struct Material {
   // A tangent-space normal map (linear, 2 texel - 1), its x and y scaled by normal_scale.
   TextureSlot normal_texture;
   float normal_scale = 1.0f;
+  // Cut-outs (glTF's alphaMode MASK, and BLEND taken as MASK at 0.5): the surface is not
+  // there where base colour alpha (factor times texture) is below alpha_cutoff.
+  bool masked = false;
+  float alpha = 1.0f, alpha_cutoff = 0.5f;
+  // Single-sided (glTF's doubleSided false): rays pass through its back faces, as glTF's
+  // back-face culling has it. Emission leaves the front face only either way.
+  bool double_sided = true;
   bool emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
   bool lambertian() const { return metallic == 0 && specular == 0; }
+  // Whether some ray hits on it are not there: cut-outs and back faces of a single-sided one.
+  bool filters_hits() const { return masked || !double_sided; }
 };
 
 // Where normalised shutter time `time` falls among `count` >= 2 motion steps spread evenly
@@ -155,12 +164,12 @@ struct Scene {
       if (l.positions.size() > 1) return true;
     return !camera.steps.empty();
   }
-  // Whether anything emits: an emissive material, a punctual light or an environment.
   // Whether every surface is Lambertian (materials no mesh uses, such as the loader's
   // default material, do not count).
   bool lambertian() const {
     return std::all_of(meshes.begin(), meshes.end(), [&](const Mesh& m) { return materials[m.material].lambertian(); });
   }
+  // Whether anything emits: an emissive material, a punctual light or an environment.
   bool lit() const {
     for (const Mesh& m : meshes)
       if (materials[m.material].emissive()) return true;
@@ -168,14 +177,29 @@ struct Scene {
   }
 };
 
+// A texture slot's coordinates at barycentrics (u, v) of a triangle.
+inline glm::vec2 texture_coordinates(const Mesh& mesh, glm::uvec3 tri, float u, float v, const TextureSlot& slot) {
+  const auto& uv = mesh.uvs[slot.uv_set];
+  const glm::vec2 st = (1 - u - v) * uv[tri.x] + u * uv[tri.y] + v * uv[tri.z];
+  return slot.transformed ? glm::vec2(slot.transform * glm::vec3(st, 1.0f)) : st;
+}
+
 // A material colour (factor times texture) at barycentrics (u, v) of a triangle.
 inline glm::vec3 surface_colour(const Scene& scene, const Mesh& mesh, glm::uvec3 tri, float u, float v,
                                 glm::vec3 factor, TextureSlot slot) {
   if (slot.texture < 0) return factor;
-  const auto& uv = mesh.uvs[slot.uv_set];
-  glm::vec2 st = (1 - u - v) * uv[tri.x] + u * uv[tri.y] + v * uv[tri.z];
-  if (slot.transformed) st = glm::vec2(slot.transform * glm::vec3(st, 1.0f));
-  return factor * scene.textures[slot.texture].lookup(st);
+  return factor * scene.textures[slot.texture].lookup(texture_coordinates(mesh, tri, u, v, slot));
+}
+
+// Whether a masked material's surface is there at barycentrics (u, v) of a triangle: its
+// base colour alpha reaches the cutoff.
+inline bool surface_present(const Scene& scene, const Mesh& mesh, glm::uvec3 tri, float u, float v) {
+  const Material& material = scene.materials[mesh.material];
+  if (!material.masked) return true;
+  float alpha = material.alpha;
+  if (const TextureSlot& slot = material.albedo_texture; slot.texture >= 0)
+    alpha *= scene.textures[slot.texture].alpha_lookup(texture_coordinates(mesh, tri, u, v, slot));
+  return alpha >= material.alpha_cutoff;
 }
 
 }  // namespace pmj

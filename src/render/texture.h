@@ -1,4 +1,5 @@
-// Image textures: linear RGB texels, bilinear lookup with glTF's wrap modes.
+// Image textures: linear RGB texels (and alpha, where the image has any below 1), bilinear
+// lookup with glTF's wrap modes.
 #pragma once
 
 #include <string>
@@ -14,10 +15,12 @@ struct Texture {
   std::string name;  // for messages
   int width = 0, height = 0;
   std::vector<glm::vec3> texels;  // linear RGB, row 0 at v = 0 (the top of the image)
+  std::vector<float> alpha;       // in [0, 1], as texels; empty: 1 everywhere
   Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;
 
   // Bilinear between the four texels around uv, texel centres at (i + 1/2) / width.
   glm::vec3 lookup(glm::vec2 uv) const;
+  float alpha_lookup(glm::vec2 uv) const;
   glm::vec3 average() const;
 };
 

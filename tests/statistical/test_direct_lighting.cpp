@@ -143,6 +143,43 @@ TEST_P(DirectLighting, MatchesLambertPolygonIrradiance) {
   }
 }
 
+// The light with its half x < 0 cut out by its base colour texture's alpha (alphaMode MASK):
+// every strategy sees the light of the half left, light sampling's points in the cut-out
+// emitting nothing and BSDF-sampled rays passing through it. Tolerance as above.
+TEST(DirectLighting, ACutOutEmitterLightsAsWhatIsLeftOfIt) {
+  constexpr uint32_t trials = 32;
+  FloorUnderLight cut;
+  Scene& scene = cut.scene;
+  Material& emitter = scene.materials[1];
+  emitter.masked = true;
+  emitter.albedo_texture.texture = 0;
+  Texture alpha_ramp;  // alpha 0 then 1: bilinear alpha reaches 0.5 at u = 0.5, x = 0
+  alpha_ramp.width = 2, alpha_ramp.height = 1;
+  alpha_ramp.texels = {glm::vec3(0.0f), glm::vec3(0.0f)};
+  alpha_ramp.alpha = {0.0f, 1.0f};
+  alpha_ramp.wrap_s = alpha_ramp.wrap_t = Wrap::clamp;
+  scene.textures = {alpha_ramp};
+  scene.meshes[1].uvs = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};  // u = x + 1/2
+  const RayTracer tracer(scene);
+  const Lights lights(scene);
+  const SceneView view{scene, tracer, lights};
+  constexpr Quad left{{{0, 1, -0.5}, {0.5, 1, -0.5}, {0.5, 1, 0.5}, {0, 1, 0.5}}};
+  const Sequence sequence = make_sequence("pmj02", 8);
+  for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light_only, LightStrategy::bsdf_only}) {
+    const uint32_t count = strategy == LightStrategy::bsdf_only ? 4096 : 1024;
+    for (glm::dvec3 x : floor_points) {
+      const glm::vec3 origin = glm::vec3(x) + glm::vec3(0, 0.5f, 0), direction(0, -1, 0);
+      Hit hit;
+      ASSERT_TRUE(tracer.intersect(origin, direction, hit));
+      const double expected =
+          albedo / std::numbers::pi * lambert_irradiance(left, glm::dvec3(cut.point(hit)), up, emission);
+      auto [mean, se] = test::estimate_radiance(view, sequence, origin, direction, {3, 0, strategy}, trials, count);
+      EXPECT_NEAR(mean, expected, 4 * se + 1e-5 * expected)
+          << "strategy " << int(strategy) << ", at " << x.x << ", " << x.z << ", standard error " << se;
+    }
+  }
+}
+
 // A square light is two triangles; a point on it must keep the stratification of its 2D
 // sample, the triangle being picked by that sample's x rather than by a separate number.
 // Under the light's centre the irradiance is smooth, so with light sampling alone pmj02's

@@ -1,4 +1,4 @@
-// Writes small glTF 2.0 scenes for tests: triangle meshes with one Lambertian material each, an
+// Writes small glTF 2.0 scenes for tests: triangle meshes with one double-sided Lambertian material each, an
 // optional camera, the buffer embedded as a data URI. The JSON is kept as text so that
 // tests can break it on purpose.
 #pragma once
@@ -162,8 +162,8 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
                   << factor.y << "," << factor.z << "]";
     if (!mat.emission_image.empty())
       material_json << R"(,"emissiveTexture":{"index":)" << texture(mat.emission_image, mat.wrap) << "}";
-    // Lambertian: glTF's dielectric without its specular layer.
-    material_json << R"(,"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":)" << strength
+    // Lambertian (glTF's dielectric without its specular layer), seen from both sides.
+    material_json << R"(,"doubleSided":true,"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":)" << strength
                   << R"(},"KHR_materials_specular":{"specularFactor":0}}})";
   }
   std::ostringstream json;

@@ -6,6 +6,7 @@ add_executable(pmjtrace_unit_tests
   test_blue_noise.cpp
   test_classes.cpp
   test_exact_sum.cpp
+  test_hit_filters.cpp
   test_image_comparison.cpp
   test_metadata.cpp
   test_pairing.cpp

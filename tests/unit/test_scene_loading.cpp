@@ -183,6 +183,42 @@ TEST_F(SceneLoading, MissingMaterial) {
   expect_error(replaced(good_json(), R"("material":1})", R"("material":7})"), "material 7 does not exist");
 }
 
+// alphaMode and doubleSided as glTF defines them: opaque and single-sided by default, MASK
+// with its cutoff (0.5 unless given), BLEND as MASK at 0.5; none of them warns.
+TEST_F(SceneLoading, AlphaModesAndSidedness) {
+  // The floor's material: its base colour alpha set to `alpha`, "doubleSided":true replaced.
+  auto floor_json = [&](const std::string& alpha, const std::string& sides) {
+    return replaced(replaced(good_json(), R"("baseColorFactor":[0.5,0.5,0.5,1])",
+                             R"("baseColorFactor":[0.5,0.5,0.5,)" + alpha + "]"),
+                    R"("doubleSided":true,)", sides);
+  };
+  auto floor_of = [&](const std::string& json) {
+    const Scene scene = load_text(json);
+    return scene.materials[scene.meshes[0].material];
+  };
+  const Material written = floor_of(good_json());
+  EXPECT_TRUE(written.double_sided);
+  EXPECT_FALSE(written.masked);
+  const Material plain = floor_of(floor_json("0.25", ""));
+  EXPECT_FALSE(plain.double_sided);
+  EXPECT_FALSE(plain.masked);  // OPAQUE: alpha is not read
+  const Material mask = floor_of(floor_json("0.25", R"("alphaMode":"MASK","alphaCutoff":0.3,)"));
+  EXPECT_TRUE(mask.masked);
+  EXPECT_FLOAT_EQ(mask.alpha, 0.25f);
+  EXPECT_FLOAT_EQ(mask.alpha_cutoff, 0.3f);
+  EXPECT_FLOAT_EQ(floor_of(floor_json("1", R"("alphaMode":"MASK",)")).alpha_cutoff, 0.5f);
+  const Material blend = floor_of(floor_json("0.75", R"("alphaMode":"BLEND","alphaCutoff":0.1,"doubleSided":true,)"));
+  EXPECT_TRUE(blend.masked);
+  EXPECT_TRUE(blend.double_sided);
+  EXPECT_FLOAT_EQ(blend.alpha, 0.75f);
+  EXPECT_FLOAT_EQ(blend.alpha_cutoff, 0.5f);  // BLEND cuts at 0.5, whatever alphaCutoff says
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  expect_error(floor_json("1", R"("alphaMode":"SCREEN",)"),
+               "material 0 'material0': alphaMode must be OPAQUE, MASK or BLEND, not 'SCREEN'");
+  expect_error(floor_json("1", R"("alphaMode":"MASK","alphaCutoff":-1,)"), "alphaCutoff must be non-negative");
+  expect_error(floor_json("1.5", R"("alphaMode":"MASK",)"), "baseColorFactor alpha: must be in [0, 1]");
+}
+
 TEST_F(SceneLoading, NodeThatIsItsOwnChild) {
   expect_error(replaced(good_json(), R"({"name":"mesh1","mesh":1})", R"({"name":"mesh1","mesh":1,"children":[1]})"),
                "node 1 lists itself as a child");
