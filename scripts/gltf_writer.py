@@ -47,8 +47,10 @@ def quads(*corners):
 
 
 def png_bytes(rgb):
-    """An 8-bit RGB PNG of the array rgb (height, width, 3) of uint8, row 0 at the top."""
-    height, width, _ = rgb.shape
+    """An 8-bit RGB or RGBA PNG of the array rgb (height, width, 3 or 4) of uint8, row 0 at
+    the top."""
+    height, width, channels = rgb.shape
+    colour_type = {3: 2, 4: 6}[channels]
 
     def chunk(kind, data):
         return (struct.pack(">I", len(data)) + kind + data +
@@ -57,7 +59,7 @@ def png_bytes(rgb):
     # Filter type 0 (none) on every row.
     raw = b"".join(b"\x00" + rgb[y].tobytes() for y in range(height))
     return (b"\x89PNG\r\n\x1a\n" +
-            chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0)) +
             chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
 

@@ -4,14 +4,19 @@ core glTF 2.0, and the unsupported extensions, with a manifest of what pmjtrace 
 
 Usage: make_gltf_corpus.py OUTDIR
 
-Each case is one small scene with a camera and an emissive surface, so that it renders. The
-features covered: interleaved vertex attributes (byteStride), sparse accessors, normalized
+Each case is one small scene with a camera and a light (an emissive surface, or a
+KHR_lights_punctual light), so that it renders. The features covered: interleaved vertex attributes (byteStride), sparse accessors, normalized
 integer texture coordinates and colours, two texture coordinate sets, node hierarchies (TRS and
 matrices), animations (LINEAR and STEP, with a camera shutter), data URI buffers, separate
 .bin files, binary .glb, file names with spaces, KHR_materials_emissive_strength, samplers and
 wrap modes, several scenes with a default one, indices of all three component types,
 non-indexed primitives, several primitives per mesh, instancing, cameras with and without
-aspectRatio. Then each unsupported extension (KHR_draco_mesh_compression, KHR_texture_basisu,
+aspectRatio; KHR_lights_punctual point, spot and directional lights, one on an animated node;
+KHR_texture_transform; normalTexture; metallic-roughness with its texture and
+KHR_materials_specular; alphaMode MASK (by factor and by texture alpha) and BLEND;
+doubleSided false and true seen from the back. Then the material extensions pmjtrace does not
+model (transmission, clearcoat, sheen, volume), each rendered with one warning naming it, and
+each unsupported extension (KHR_draco_mesh_compression, KHR_texture_basisu,
 EXT_meshopt_compression, KHR_mesh_quantization, EXT_texture_webp) twice: required (pmjtrace
 must refuse the file, naming the extension) and optional with a core fallback (pmjtrace must
 render it and warn, naming the extension).
@@ -25,7 +30,7 @@ of a case:
   message  substrings the refusal must contain (a list of alternatives: any one of them)
   warning  substrings some warning line must contain, when it renders
   warnings "none": no warning line at all; "named": every warning line contains each
-           string of `warning`
+           string of `warning`; "one": so does the one warning line there is
   checks   "nonzero-mean": the image's mean is above zero
   same_as  a case whose picture this one draws too: their R, G, B means must agree within 10%
   note     what the case covers
@@ -815,6 +820,164 @@ def quantization(required):
     return make
 
 
+# --- lights, materials and their textures: what the sample models use beyond core glTF ---
+
+def add_punctual(s, light, **node):
+    """A KHR_lights_punctual light on a root node of its own (shining down its -z)."""
+    s.use_extension("KHR_lights_punctual")
+    lights = s.gltf.setdefault("extensions", {}).setdefault("KHR_lights_punctual", {"lights": []})["lights"]
+    lights.append(light)
+    return s.add_node({"name": light["name"], **node,
+                       "extensions": {"KHR_lights_punctual": {"light": len(lights) - 1}}})
+
+
+def screen_only(name, textured=True):
+    """The camera and the (checkered) screen, and no light."""
+    s = Scene(GENERATOR, name)
+    add_camera(s)
+    texture = s.texture("checker.png", checker()) if textured else None
+    s.add_node({"name": "screen", "mesh": screen_mesh(s, grey(s, texture=texture))})
+    return s
+
+
+PUNCTUAL = {
+    "point": ({"type": "point", "intensity": 4.0, "color": [1.0, 0.9, 0.8]}, {"translation": [0.3, 0.5, 1.5]}),
+    "spot": ({"type": "spot", "intensity": 8.0, "range": 10.0,
+              "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.7}}, {"translation": [0.0, 0.0, 2.0]}),
+    "directional": ({"type": "directional", "intensity": 2.0},
+                    {"rotation": [0.0, 0.2588190451, 0.0, 0.9659258263]}),  # 30 degrees about +y
+}
+
+
+def punctual(kind):
+    def make(out):
+        """A screen lit by one KHR_lights_punctual light alone, no emissive surface."""
+        s = screen_only(f"light-{kind}")
+        light, node = PUNCTUAL[kind]
+        add_punctual(s, {"name": kind, **light}, **node)
+        s.write(out / f"light-{kind}.gltf")
+        return case(f"light-{kind}", f"light-{kind}.gltf", f"a KHR_lights_punctual {kind} light, the only light")
+    return make
+
+
+def animated_light(out):
+    """A point light whose node moves over the shutter (extras.shutter on the camera)."""
+    s = Scene(GENERATOR, "light-animated")
+    add_camera(s, extras={"shutter": [0.0, 1.0]})
+    s.add_node({"name": "screen", "mesh": screen_mesh(s, grey(s, texture=s.texture("checker.png", checker())))})
+    light = add_punctual(s, {"name": "moving", "type": "point", "intensity": 4.0}, translation=[-0.5, 0.0, 1.5])
+    times = s.accessor(np.array([0.0, 1.0]), "SCALAR", "keys", bounds=True)
+    path = s.accessor(np.array([[-0.5, 0.0, 1.5], [0.5, 0.0, 1.5]]), "VEC3", "keys")
+    s.gltf["animations"].append({"name": "sweep",
+                                 "samplers": [{"input": times, "output": path, "interpolation": "LINEAR"}],
+                                 "channels": [{"sampler": 0, "target": {"node": light, "path": "translation"}}]})
+    s.write(out / "light-animated.gltf")
+    return case("light-animated", "light-animated.gltf", "a KHR_lights_punctual point light on an animated node")
+
+
+def texture_transform(name, transform, note, **fields):
+    def make(out):
+        """The usual textured scene, its base colour texture through KHR_texture_transform."""
+        s = basic(GENERATOR, name, textured=True)
+        s.use_extension("KHR_texture_transform")
+        s.gltf["materials"][-1]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+            "KHR_texture_transform": transform}
+        s.write(out / f"{name}.gltf")
+        return case(name, f"{name}.gltf", note, **fields)
+    return make
+
+
+def bumps(n=8):
+    """A tangent-space normal map of n x n little pyramids (RGB uint8, 2 x - 1 encoded)."""
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / n * 4 % 1 - 0.5
+    normals = np.stack([np.sign(x) * 0.4, np.sign(y) * 0.4, np.ones_like(x)], axis=-1)
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    return np.round((normals * 0.5 + 0.5) * 255).astype(np.uint8)
+
+
+def normal_map(out):
+    """normalTexture with its scale, no TANGENT attribute: the tangents come from the
+    texture coordinates."""
+    s = basic(GENERATOR, "normal-map", textured=True)
+    bump = s.texture("bumps.png", bumps())
+    s.gltf["materials"][-1]["normalTexture"] = {"index": bump, "scale": 0.8}
+    s.write(out / "normal-map.gltf")
+    return case("normal-map", "normal-map.gltf", "normalTexture (tangents from the texture coordinates)")
+
+
+def metallic_roughness(out):
+    """glTF's metallic-roughness material with its texture (B metallic, G roughness) and
+    KHR_materials_specular's factors on the dielectric."""
+    s = basic(GENERATOR, "metallic-roughness", textured=True)
+    material = s.gltf["materials"][-1]
+    material.pop("extensions")  # the writer's Lambertian: specularFactor 0
+    pbr = material["pbrMetallicRoughness"]
+    pbr.update(metallicFactor=1.0, roughnessFactor=0.8)
+    ramp = np.zeros((4, 4, 3), np.uint8)
+    ramp[..., 1] = np.linspace(60, 255, 4).astype(np.uint8)[None, :]
+    ramp[..., 2] = np.linspace(0, 255, 4).astype(np.uint8)[:, None]
+    pbr["metallicRoughnessTexture"] = {"index": s.texture("metal-rough.png", ramp)}
+    s.use_extension("KHR_materials_specular")
+    material["extensions"] = {"KHR_materials_specular": {"specularFactor": 0.7,
+                                                          "specularColorFactor": [1.0, 0.9, 0.8]}}
+    s.write(out / "metallic-roughness.gltf")
+    return case("metallic-roughness", "metallic-roughness.gltf",
+                "metallic-roughness factors and texture, KHR_materials_specular factors")
+
+
+# In front of the screen, at z = 1, a quad covering the view, between the camera and the
+# screen but out of the light's way to it (LIGHT_CORNERS: rays from the light cross z = 1
+# above y = 0.47 on their way to the screen).
+VEIL_CORNERS = [(-1.0, -1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 0.4, 1.0), (-1.0, 0.4, 1.0)]
+
+
+def veiled(name, material_fields, alpha=1.0, alpha_texture=False, facing_camera=True):
+    """The usual textured scene with a black veil in front of its screen, of base colour alpha
+    `alpha`; a veil that is not there (cut out, or seen from the back of a single-sided one)
+    leaves the usual picture."""
+    s = basic(GENERATOR, name, textured=True)
+    material = s.material("veil", (0.0, 0.0, 0.0))
+    s.gltf["materials"][material].update(material_fields)
+    s.gltf["materials"][material]["pbrMetallicRoughness"]["baseColorFactor"][3] = alpha
+    if alpha_texture:  # checks alternately opaque and cut out
+        rgba = np.zeros((4, 4, 4), np.uint8)
+        rgba[..., 3] = np.where(checker()[..., 0] > 100, 255, 0)
+        s.gltf["materials"][material]["pbrMetallicRoughness"]["baseColorTexture"] = {
+            "index": s.texture("veil.png", rgba)}
+    corners = VEIL_CORNERS if facing_camera else [VEIL_CORNERS[i] for i in (1, 0, 3, 2)]
+    s.add_node({"name": "veil", "mesh": screen_mesh(s, material, corners=corners, name="veil")})
+    return s
+
+
+def alpha_case(name, material_fields, note, **options):
+    def make(out):
+        veiled(name, material_fields, **options).write(out / f"{name}.gltf")
+        return case(name, f"{name}.gltf", note)
+    return make
+
+
+def unsupported_material(extension, fields):
+    def make(out):
+        """The usual textured scene, its screen's material with an extension pmjtrace does not
+        model: rendered without it, with one warning naming it."""
+        s = basic(GENERATOR, extension.lower(), textured=True)
+        s.use_extension(extension)
+        s.gltf["materials"][-1].setdefault("extensions", {})[extension] = fields
+        name = extension.lower()
+        s.write(out / f"{name}.gltf")
+        return case(name, f"{name}.gltf", f"{extension} (unsupported): rendered without it, with one warning",
+                    warning=[extension], warnings="one")
+    return make
+
+
+UNSUPPORTED_MATERIALS = {
+    "KHR_materials_transmission": {"transmissionFactor": 0.5},
+    "KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.1},
+    "KHR_materials_sheen": {"sheenColorFactor": [0.5, 0.5, 0.5], "sheenRoughnessFactor": 0.5},
+    "KHR_materials_volume": {"thicknessFactor": 0.1, "attenuationColor": [0.9, 0.5, 0.5]},
+}
+
+
 def write_beside(path, files):
     """Writes the files {uri: bytes} a scene at path refers to, in subfolders as the URIs say."""
     for uri, content in files.items():
@@ -851,7 +1014,24 @@ CASES = [interleaved, sparse, normalized_attributes, two_uv_sets, hierarchy, ani
          samplers, scenes,
          indices_of(UNSIGNED_BYTE), indices_of(UNSIGNED_SHORT), indices_of(UNSIGNED_INT), non_indexed,
          multi_primitive, instancing, camera_aspect(1.5, "camera-aspect"), camera_aspect(None, "camera-no-aspect"),
-         *(make(required) for make in (draco, basisu, meshopt, quantization, webp) for required in (True, False))]
+         *(make(required) for make in (draco, basisu, meshopt, quantization, webp) for required in (True, False)),
+         punctual("point"), punctual("spot"), punctual("directional"), animated_light,
+         texture_transform("texture-transform-shift", {"offset": [1.0, -2.0]},
+                           "KHR_texture_transform: a shift by whole periods of a repeating texture"),
+         texture_transform("texture-transform", {"offset": [0.1, 0.2], "rotation": 0.5, "scale": [2.0, 1.5]},
+                           "KHR_texture_transform: offset, rotation and scale"),
+         normal_map, metallic_roughness,
+         alpha_case("alpha-mask", {"alphaMode": "MASK", "alphaCutoff": 0.5},
+                    "alphaMode MASK by a texture's alpha: a checkered veil", alpha_texture=True),
+         alpha_case("alpha-mask-cut", {"alphaMode": "MASK", "alphaCutoff": 0.6},
+                    "alphaMode MASK, baseColorFactor alpha below the cutoff: the veil is not there", alpha=0.5),
+         alpha_case("alpha-blend", {"alphaMode": "BLEND"},
+                    "alphaMode BLEND (as MASK at 0.5), alpha 0.3: the veil is not there", alpha=0.3),
+         alpha_case("single-sided", {"doubleSided": False},
+                    "doubleSided false, seen from its back: the veil is not there", facing_camera=False),
+         alpha_case("double-sided", {}, "doubleSided true, seen from its back: the veil is there",
+                    facing_camera=False),
+         *(unsupported_material(extension, fields) for extension, fields in UNSUPPORTED_MATERIALS.items())]
 
 
 # Cases that draw the same picture as a reference case (the same camera, light and screen, the
@@ -860,7 +1040,9 @@ CASES = [interleaved, sparse, normalized_attributes, two_uv_sets, hierarchy, ani
 # 220 of 255); sampling noise and the JPEG's loss move them by a few percent at most.
 SAME_PICTURE = {
     "separate-bin": ["interleaved", "normalized-attributes", "embedded", "glb", "spaces-percent-encoded",
-                     "spaces-raw", "subfolders", "jpeg-texture", "basisu-optional", "webp-optional"],
+                     "spaces-raw", "subfolders", "jpeg-texture", "basisu-optional", "webp-optional",
+                     "texture-transform-shift", "alpha-mask-cut", "alpha-blend", "single-sided",
+                     *(extension.lower() for extension in UNSUPPORTED_MATERIALS)],
     "indices-u16": ["sparse", "indices-u8", "indices-u32", "non-indexed", "default-scene", "two-buffers",
                     "camera-no-aspect", "draco-optional", "meshopt-optional", "quantization-optional"],
 }

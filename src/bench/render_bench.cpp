@@ -75,7 +75,7 @@ std::vector<Ray> primary_rays(const Camera& camera, int width, int height) {
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       CameraRay r = camera_ray((float(x) + 0.5f) / float(width), (float(y) + 0.5f) / float(height), {0.5f, 0.5f});
-      rays.push_back({r.origin, r.direction, std::numeric_limits<float>::infinity(), 0.0f});
+      rays.push_back({r.origin, r.direction, std::numeric_limits<float>::infinity(), 0.0f, true});
     }
   return rays;
 }

@@ -161,7 +161,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     b.hits_.resize(b.active_.size());
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const auto& path = b.paths_[b.active_[k]];
-      b.rays_[k] = {path.origin, path.direction, std::numeric_limits<float>::infinity(), path.time};
+      b.rays_[k] = {path.origin, path.direction, std::numeric_limits<float>::infinity(), path.time, segments == 1};
     }
     clock.lap(&PathProfile::rest);
     view.tracer.intersect(b.rays_, b.hits_);

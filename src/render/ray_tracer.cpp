@@ -39,6 +39,9 @@ struct Packet<16> {
   static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) { rtcOccluded16(valid, s, c, r); }
 };
 
+// The ray ID Embree passes to filter functions for camera rays.
+constexpr unsigned camera_ray_id = 1;
+
 // Lane i of a packet's rays from `ray`; an untraceable ray's lane is left out (valid 0).
 template <class PacketRay>
 int fill_lane(PacketRay& packet, int i, const Ray& ray) {
@@ -48,7 +51,7 @@ int fill_lane(PacketRay& packet, int i, const Ray& ray) {
   packet.tfar[i] = ray.t_max;
   packet.time[i] = ray.time;
   packet.mask[i] = ~0u;
-  packet.id[i] = 0;
+  packet.id[i] = ray.from_camera ? camera_ray_id : 0;
   packet.flags[i] = 0;
   return traceable(ray.origin, ray.direction, ray.t_max) ? -1 : 0;
 }
@@ -56,16 +59,17 @@ int fill_lane(PacketRay& packet, int i, const Ray& ray) {
 constexpr Ray idle_lane{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), 0.0f, 0.0f};
 
 // Embree calls this for each candidate hit on a mesh whose material filters hits, in packets
-// of N lanes, for closest-hit and occlusion rays alike: a hit that is not there (on a back
-// face of a single-sided surface, or in a cut-out) is turned down and the ray goes on. Embree's
-// Ng is cross(v1 - v0, v2 - v0): the front face's side, counter-clockwise as in glTF.
+// of N lanes, for closest-hit and occlusion rays alike: a hit that is not there (in a cut-out,
+// or on a back face of a single-sided surface seen by the camera) is turned down and the ray
+// goes on. Embree's Ng is cross(v1 - v0, v2 - v0): the front face's side, counter-clockwise
+// as in glTF.
 void filter_hits(const RTCFilterFunctionNArguments* args) {
   const auto& [scene, mesh] = *static_cast<const SurfaceOf*>(args->geometryUserPtr);
   const Material& material = scene->materials[mesh->material];
   const unsigned n = args->N;
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
-    if (!material.double_sided) {
+    if (!material.double_sided && RTCRayN_id(args->ray, n, i) == camera_ray_id) {
       const glm::vec3 d(RTCRayN_dir_x(args->ray, n, i), RTCRayN_dir_y(args->ray, n, i), RTCRayN_dir_z(args->ray, n, i));
       const glm::vec3 ng(RTCHitN_Ng_x(args->hit, n, i), RTCHitN_Ng_y(args->hit, n, i), RTCHitN_Ng_z(args->hit, n, i));
       if (glm::dot(d, ng) > 0) {

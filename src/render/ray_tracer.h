@@ -24,10 +24,12 @@ struct Hit {
   bool found() const { return mesh != no_hit; }
 };
 
-// A ray of a batch: origin + t direction, t in (0, t_max), at normalised shutter time `time`.
+// A ray of a batch: origin + t direction, t in (0, t_max), at normalised shutter time `time`;
+// a camera ray does not see the back faces of single-sided surfaces.
 struct Ray {
   glm::vec3 origin, direction;
   float t_max, time;
+  bool from_camera = false;
 };
 
 // How Embree tests triangles: watertight (its robust mode, in which no ray slips between two
@@ -48,6 +50,7 @@ struct SurfaceOf {
 
 // Traces the scene as it stands when constructed, and reads it while tracing (the
 // materials of meshes with cut-outs or single-sided faces): the scene must outlive it.
+// Single rays are not camera rays.
 class RayTracer {
  public:
   explicit RayTracer(const Scene& scene, Intersection intersection = default_intersection);

@@ -45,12 +45,14 @@ struct Material {
   // there where base colour alpha (factor times texture) is below alpha_cutoff.
   bool masked = false;
   float alpha = 1.0f, alpha_cutoff = 0.5f;
-  // Single-sided (glTF's doubleSided false): rays pass through its back faces, as glTF's
-  // back-face culling has it. Emission leaves the front face only either way.
+  // Single-sided (glTF's doubleSided false): the camera does not see its back faces, as a
+  // glTF viewer culls them; every other ray meets both faces, so that a one-sided shell still
+  // casts shadows and keeps light out, as viewers' shadow maps do. Emission leaves the front
+  // face only either way.
   bool double_sided = true;
   bool emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
   bool lambertian() const { return metallic == 0 && specular == 0; }
-  // Whether some ray hits on it are not there: cut-outs and back faces of a single-sided one.
+  // Whether some ray hits on it are not there: cut-outs, and back faces of a single-sided one.
   bool filters_hits() const { return masked || !double_sided; }
 };
 

@@ -8,7 +8,8 @@ Usage: gltf_corpus_test.py PMJTRACE REPOSITORY [--only NAME,...] [--keep DIR] [-
                            [--timeout SEC] [--memory-limit auto|address-space|sanitizer|none]
 
 Each case renders at 8x8 with 4 spp and must exit as expected, with finite pixels and a
-non-zero mean, and print no warning, except, for an optional extension, warnings naming it.
+non-zero mean, and print no warning, except, for an optional extension, warnings naming it
+(exactly one for a material extension pmjtrace does not model).
 The runs, limits and checks are hostile_scenes_test.py's (see there); it prints one line per
 case, PASS or FAIL with what happened, then `N passed, M failed`, and exits with status 1 if
 any case failed.

@@ -350,7 +350,9 @@ def check_render(case, stats, stderr):
     policy = case.get("warnings")
     if policy == "none" and warnings:
         problems.append(f"unexpected warning: {shorten(warnings[0], 160)}")
-    if policy == "named":
+    if policy == "one" and len(warnings) != 1:
+        problems.append(f"{len(warnings)} warnings, not one")
+    if policy in ("named", "one"):
         stray = [w for w in warnings if not all(contains(w, wanted) for wanted in case.get("warning", []))]
         if stray:
             problems.append(f"a warning not about {', '.join(map(describe, case['warning']))}: "

@@ -1,6 +1,6 @@
-// Hits that are not there: the back faces of single-sided surfaces and the cut-outs of
-// masked ones (by their alpha factor and their base colour texture's alpha), for closest-hit
-// and occlusion rays, single and in packets.
+// Hits that are not there: the back faces of single-sided surfaces, for camera rays, and the
+// cut-outs of masked surfaces (by their alpha factor and their base colour texture's alpha),
+// for closest-hit and occlusion rays, single and in packets.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -60,22 +60,34 @@ Seen seen_at(const RayTracer& tracer, float x, float y, float z = 2, float dz = 
   return {found ? hit.mesh : Hit::no_hit, blocked};
 }
 
-TEST(HitFilters, SingleSidedSurfacesAreSeenFromTheFrontOnly) {
+// The mesh a camera ray (in a packet of its own) hits first, or Hit::no_hit.
+uint32_t camera_sees(const RayTracer& tracer, glm::vec3 origin, glm::vec3 direction) {
+  const std::vector<Ray> rays = {{origin, direction, inf, 0.0f, true}};
+  std::vector<Hit> hits(1);
+  tracer.intersect(rays, hits);
+  return hits[0].mesh;
+}
+
+// The camera sees a single-sided surface from the front only; every other ray meets both its
+// faces, and occlusion rays are stopped by both.
+TEST(HitFilters, CamerasSeeSingleSidedSurfacesFromTheFrontOnly) {
   Material single;
   single.double_sided = false;
   const Scene scene = quad_before_wall(single);
   const RayTracer tracer(scene);
+  const glm::vec3 down(0, 0, -1), up(0, 0, 1);
+  EXPECT_EQ(camera_sees(tracer, {0.3f, 0.2f, 2}, down), 0u);
+  EXPECT_EQ(camera_sees(tracer, {0.3f, 0.2f, -0.5f}, up), Hit::no_hit);  // through its back
   const Seen front = seen_at(tracer, 0.3f, 0.2f);
   EXPECT_EQ(front.mesh, 0u);
   EXPECT_TRUE(front.blocked);
-  // From behind the wall's far side, looking +z: the quad's back face lets the ray through.
   const Seen back = seen_at(tracer, 0.3f, 0.2f, -0.5f, 1);
-  EXPECT_EQ(back.mesh, Hit::no_hit);
-  EXPECT_FALSE(back.blocked);
+  EXPECT_EQ(back.mesh, 0u);
+  EXPECT_TRUE(back.blocked);
 
   const Scene both = quad_before_wall(Material{});
   const RayTracer both_tracer(both);
-  EXPECT_EQ(seen_at(both_tracer, 0.3f, 0.2f, -0.5f, 1).mesh, 0u);
+  EXPECT_EQ(camera_sees(both_tracer, {0.3f, 0.2f, -0.5f}, up), 0u);
 }
 
 TEST(HitFilters, AlphaBelowTheCutoffIsCutOut) {
@@ -168,6 +180,7 @@ TEST(HitFilters, PacketsFindWhatSingleRaysFind) {
 
 // Through the loader: a mirrored node turns the front face (glTF's winding follows the
 // determinant of the node's transform), and a single-sided quad stays seen from its front.
+// (The light above faces the quad, so that the scene loads.)
 TEST(HitFilters, MirroredNodesKeepTheirFrontFaces) {
   test::TemporaryDirectory dir("hit-filters");
   test::TestMesh quad{{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, {0, 1, 2, 0, 2, 3}, 0, {}};
@@ -183,9 +196,8 @@ TEST(HitFilters, MirroredNodesKeepTheirFrontFaces) {
     const Scene scene = load_gltf_scene(dir.file("quad.gltf", text), {}, warnings);
     ASSERT_FALSE(scene.materials[scene.meshes[0].material].double_sided);
     const RayTracer tracer(scene);
-    Hit from_above, from_below;
-    const bool above = tracer.intersect({0.2f, 0.1f, 2}, {0, 0, -1}, from_above, 3.0f);
-    const bool below = tracer.intersect({0.2f, 0.1f, -2}, {0, 0, 1}, from_below, 3.0f);
+    const bool above = camera_sees(tracer, {0.2f, 0.1f, 2}, {0, 0, -1}) == 0;
+    const bool below = camera_sees(tracer, {0.2f, 0.1f, -2}, {0, 0, 1}) == 0;
     EXPECT_EQ(above, !mirror) << (mirror ? "mirrored" : "as written");
     EXPECT_EQ(below, mirror) << (mirror ? "mirrored" : "as written");
   }
