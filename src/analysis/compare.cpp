@@ -136,7 +136,7 @@ class Experiment {
       : o_(o), spp_(o.spp), reference_(read_reference(o.reference, reference_rmse_)),
         width_(reference_.spec().width), height_(reference_.spec().height), scene_(load(o.scene, o.lighting)),
         tracer_(scene_, o.intersection), lights_(scene_), view_{scene_, tracer_, lights_},
-        path_{o.max_depth, o.roulette_depth, LightStrategy::mis} {
+        path_{o.max_depth, o.roulette_depth, LightStrategy::mis, o.visible_normals} {
     std::sort(spp_.begin(), spp_.end());
     spp_.erase(std::unique(spp_.begin(), spp_.end()), spp_.end());
     if (spp_.empty()) throw std::runtime_error("--spp: no sample count given");

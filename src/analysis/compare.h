@@ -31,6 +31,7 @@ struct CompareSettings {
   std::optional<int> adaptive_pool;  // empty: the rule's default_pool_radius
   AdaptiveRule adaptive_rule = AdaptiveRule::relative;
   LightingOptions lighting;
+  bool visible_normals = true;  // --bsdf-sampling vndf (false: cosine; integrator.h's PathSettings)
 };
 
 inline constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();

@@ -104,6 +104,13 @@ void add_compare_command(CLI::App& app) {
   add_adaptive_options(*cmd, s.min_spp, s.adaptive_pool, o->adaptive_rule);
   add_intersection_option(*cmd, o->intersection);
   add_lighting_options(*cmd, s.lighting);
+  cmd->add_option_function<std::string>(
+         "--bsdf-sampling", [&s](const std::string& how) { s.visible_normals = how == "vndf"; },
+         "How glossy surfaces sample directions: vndf (the specular lobe by its visible normals, mixed with the "
+         "diffuse one's cosine) or cosine (every direction from the cosine: what VNDF sampling gains is measured "
+         "against it)")
+      ->check(CLI::IsMember({"vndf", "cosine"}))
+      ->default_str("vndf");
   cmd->add_option("--csv", o->csv, "Also write the rows as CSV");
   cmd->callback([o] {
     CompareSettings settings = o->settings;

@@ -125,6 +125,13 @@ void add_lighting_options(CLI::App& command, LightingOptions& lighting) {
           },
           "A constant environment of radiance R,G,B")
       ->excludes(env);
+  command
+      .add_option_function<std::string>(
+          "--env-sampling", [&lighting](const std::string& how) { lighting.environment_importance = how == "importance"; },
+          "How light samples pick a map's directions: importance (by its luminance) or uniform (over the sphere: "
+          "what importance sampling gains is measured against it)")
+      ->check(CLI::IsMember({"importance", "uniform"}))
+      ->default_str("importance");
   command.add_flag_callback(
       "--no-default-light", [&lighting] { lighting.default_light = false; },
       "Refuse a scene that has no light of its own and no --env, instead of lighting it with a constant white "

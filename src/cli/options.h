@@ -49,8 +49,8 @@ void add_adaptive_options(CLI::App& command, uint32_t& min_spp, std::optional<in
 // --intersection watertight|fast, shared by render and compare.
 void add_intersection_option(CLI::App& command, std::string& intersection);
 
-// --env, --env-rotate, --env-scale, --env-constant and --no-default-light, shared by the
-// commands that render.
+// --env, --env-rotate, --env-scale, --env-constant, --env-sampling and --no-default-light,
+// shared by the commands that render.
 void add_lighting_options(CLI::App& command, LightingOptions& lighting);
 
 // CLI::Range for floating-point options that also refuses NaN, which passes CLI::Range

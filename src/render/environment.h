@@ -19,6 +19,9 @@ struct Environment {
   int width = 1, height = 1;
   std::vector<glm::vec3> texels{glm::vec3(1.0f)};  // radiance, scale applied; row 0 at the top
   float rotation = 0;  // radians about +y, right-handed: a quarter turn takes what lay at +x to -z
+  // Light samples by the map's luminance (render/environment_light.h), or, false, uniform
+  // over the sphere: what `compare` measures importance sampling's gain against.
+  bool importance_sampled = true;
 
   bool constant() const { return texels.size() == 1; }
   // The texel a direction sees: the map is constant over each texel, as its sampling

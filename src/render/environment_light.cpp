@@ -32,7 +32,7 @@ EnvironmentLight::EnvironmentLight(const Environment& environment) : environment
     return;
   }
   const std::vector<float> weights = texel_weights(environment);
-  distribution_.emplace(weights, size_t(environment.width), size_t(environment.height));
+  if (environment.importance_sampled) distribution_.emplace(weights, size_t(environment.width), size_t(environment.height));
   double sum = 0;
   for (float w : weights) sum += w;
   luminance_integral_ = sum * 2 * pi * pi / (double(environment.width) * environment.height);
@@ -42,7 +42,8 @@ EnvironmentLight::Sample EnvironmentLight::sample(Point2 u) const {
   if (!distribution_) {
     const float y = 1.0f - 2.0f * u.y, r = std::sqrt(std::max(0.0f, 1.0f - y * y));
     const float phi = 2.0f * std::numbers::pi_v<float> * u.x;
-    return {{r * std::cos(phi), y, r * std::sin(phi)}, environment_.texels[0], float(1 / (4 * pi))};
+    const glm::vec3 direction(r * std::cos(phi), y, r * std::sin(phi));
+    return {direction, environment_.radiance(direction), float(1 / (4 * pi))};
   }
   float pdf_uv;
   const Point2 uv = distribution_->sample(u, pdf_uv);

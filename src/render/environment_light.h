@@ -1,7 +1,8 @@
 // Sampling the environment: by its image's luminance times sin(theta), a piecewise-constant
 // distribution over the map's texels (by rows, then columns within the row) drawn from the
 // light point's 2D sample, so that a sequence's stratification reaches the map; a constant
-// environment uniformly over the sphere (an equal-area map of the square).
+// environment, or one not importance-sampled, uniformly over the sphere (an equal-area map of
+// the square).
 #pragma once
 
 #include <optional>
@@ -30,7 +31,7 @@ class EnvironmentLight {
 
  private:
   const Environment& environment_;
-  std::optional<Distribution2D> distribution_;  // none for a constant environment
+  std::optional<Distribution2D> distribution_;  // none: uniform over the sphere
   double luminance_integral_;
 };
 

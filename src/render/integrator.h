@@ -42,6 +42,10 @@ struct PathSettings {
   int max_segments = 5;      // camera ray included: 1 sees emitters only
   int roulette_segments = 3; // roulette decides after this many segments; 0: never
   LightStrategy strategy = LightStrategy::mis;
+  // BSDF directions from the lobe mixture, the specular one by its visible normals; or,
+  // false, every direction from the cosine: what `compare` measures VNDF sampling's gain
+  // against.
+  bool visible_normals = true;
 };
 
 struct SceneView {
@@ -224,7 +228,8 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
         lanes.wo[scattering] = wo, lanes.f0[scattering] = bsdf.f0;
         lanes.metallic[scattering] = bsdf.metallic, lanes.alpha[scattering] = bsdf.alpha;
         lanes.f90[scattering] = bsdf.f90;
-        lanes.specular_probability[scattering] = specular_probability(bsdf, glm::dot(ns, wo));
+        lanes.specular_probability[scattering] =
+            settings.visible_normals ? specular_probability(bsdf, glm::dot(ns, wo)) : 0.0f;
       }
       lanes.throughput[scattering++] = path.throughput;
     }

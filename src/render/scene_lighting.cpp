@@ -24,6 +24,10 @@ void light_scene(Scene& scene, const LightingOptions& options, std::vector<std::
   else if (options.environment_constant)
     scene.environment = constant_environment(*options.environment_constant * options.environment_scale,
                                              "constant " + rgb_text(*options.environment_constant * options.environment_scale));
+  if (scene.environment && !options.environment_importance && !scene.environment->constant()) {
+    scene.environment->importance_sampled = false;
+    scene.environment->description += ", sampled uniformly";
+  }
   if (scene.lit()) return;
   if (!options.default_light)
     throw SceneError(scene.source + ": the scene has no light (no emissive material, no KHR_lights_punctual light) "

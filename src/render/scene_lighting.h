@@ -19,6 +19,7 @@ struct LightingOptions {
   float environment_scale = 1;                    // --env-scale
   std::optional<glm::vec3> environment_constant;  // --env-constant R,G,B
   bool default_light = true;                      // --no-default-light: false
+  bool environment_importance = true;             // --env-sampling importance (false: uniform)
 };
 
 // The radiance of the default environment, and of the one a scene with no light gets.

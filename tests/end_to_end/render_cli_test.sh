@@ -87,6 +87,14 @@ awk -F, '$2 == "pmj02" { rows++; ok += $15 > 0 && $16 > 0 && $16 <= 1 && $18 > 0
          $2 ~ /adaptive/ { na = $16 ~ /nan/ && $18 ~ /nan/ }
          END { exit !(rows == 2 && ok == 2 && na) }' "$work/cmpa.csv" || fail "compare bound columns: $(cat "$work/cmpa.csv")"
 awk -F, 'NR > 1 { exit !($16 ~ /nan/ && $18 ~ /nan/) }' "$work/cmp.csv" || fail "a single-seed compare claims a bound"
+# The sampling switches compare measures gains with: cosine BSDF sampling leaves a
+# Lambertian scene's samples as they were (pmj02 seed 1 is still its own reference).
+"$pmjtrace" compare "$scene" --reference "$work/ref.exr" --sequences pmj02 --spp 16 --seeds 1 --max-depth 3 \
+  --bsdf-sampling cosine --csv "$work/cmpc.csv" > /dev/null 2> "$work/log" || fail "compare --bsdf-sampling: $(cat "$work/log")"
+awk -F, '$2 == "pmj02" && $3 == 16 { exit !($5 == 0) }' "$work/cmpc.csv" || fail "cosine sampling changed a Lambertian scene"
+"$pmjtrace" compare "$scene" --reference "$work/ref.exr" --bsdf-sampling ggx > /dev/null 2> "$work/err" &&
+  fail "compare --bsdf-sampling ggx succeeded"
+grep -q -- "--bsdf-sampling" "$work/err" || fail "compare --bsdf-sampling ggx: $(cat "$work/err")"
 "$pmjtrace" compare "$scene" --reference "$work/missing.exr" > /dev/null 2> "$work/err" && fail "compare without reference succeeded"
 grep -q "missing.exr: cannot read the reference" "$work/err" || fail "compare: $(cat "$work/err")"
 
@@ -216,6 +224,11 @@ render --spp 4 --env "$work/env.exr" --env-rotate 90 --env-scale 2 -o "$work/env
   fail "render under an environment map: $(cat "$work/log")"
 oiiotool --info -v "$work/env-lit.exr" | grep -q 'pmjtrace.environment: "map env.exr sha1 [0-9A-Fa-f]* rotate 90 scale 2"' ||
   fail "the map is not in the metadata: $(oiiotool --info -v "$work/env-lit.exr" | grep environment)"
+render --spp 4 --env "$work/env.exr" --env-sampling uniform -o "$work/env-uniform.exr" ||
+  fail "render with uniform environment samples: $(cat "$work/log")"
+oiiotool --info -v "$work/env-uniform.exr" | grep -q 'pmjtrace.environment: "map env.exr sha1 [0-9A-Fa-f]* rotate 0 scale 1, sampled uniformly"' ||
+  fail "uniform sampling is not in the metadata: $(oiiotool --info -v "$work/env-uniform.exr" | grep environment)"
+expect_error "--env-sampling" "$scene" --env "$work/env.exr" --env-sampling sometimes
 expect_error "missing-env.exr: no such file" "$scene" --env "$work/missing-env.exr"
 expect_error "env.png: an environment map is an EXR or Radiance HDR file" "$scene" --env "$work/env.png"
 expect_error "--env-constant" "$scene" --env-constant 1,2

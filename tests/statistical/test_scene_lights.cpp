@@ -214,21 +214,53 @@ double upward_irradiance(const Environment& e) {
   return sum;
 }
 
-// The floor under the map: importance sampling of the map (light), of the cosine (BSDF)
-// and both weighed by MIS agree with the exact integral, whatever the map's rotation.
+// The floor under the map: sampling the map (light: by its luminance, or uniformly over the
+// sphere), the cosine (BSDF) and both weighed by MIS agree with the exact integral, whatever
+// the map's rotation. Uniform light samples find the two-texel sun seldom: 16 times the
+// samples keep their error near the others'.
 TEST(EnvironmentMap, LightsAFloorAsItsExactIntegralUnderEveryStrategy) {
   for (float rotation : {0.0f, 0.7f}) {
-    Scene scene = grey_scene({floor_mesh()});
-    scene.environment = sun_map(rotation);
-    const double expected = albedo / pi * upward_irradiance(*scene.environment);
-    const Lit lit(std::move(scene));
-    for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light_only, LightStrategy::bsdf_only}) {
-      const uint32_t count = strategy == LightStrategy::bsdf_only ? 4096 : 1024;
-      const test::Estimate e = test::estimate_radiance(lit.view(), make_sequence("pmj02", 4), {1, 0.5f, 2},
-                                                       {0, -1, 0}, {3, 0, strategy}, trials, count);
-      EXPECT_NEAR(e.mean, expected, tolerance(e, expected))
-          << "rotation " << rotation << ", strategy " << int(strategy) << ", standard error " << e.standard_error;
+    for (const bool importance : {true, false}) {
+      Scene scene = grey_scene({floor_mesh()});
+      scene.environment = sun_map(rotation);
+      scene.environment->importance_sampled = importance;
+      const double expected = albedo / pi * upward_irradiance(*scene.environment);
+      const Lit lit(std::move(scene));
+      for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light_only, LightStrategy::bsdf_only}) {
+        if (!importance && strategy == LightStrategy::bsdf_only) continue;  // the same as with importance
+        const uint32_t count = strategy == LightStrategy::bsdf_only ? 4096 : importance ? 1024 : 16384;
+        const test::Estimate e = test::estimate_radiance(lit.view(), make_sequence("pmj02", 4), {1, 0.5f, 2},
+                                                         {0, -1, 0}, {3, 0, strategy}, trials, count);
+        EXPECT_NEAR(e.mean, expected, tolerance(e, expected))
+            << "rotation " << rotation << (importance ? "" : ", uniform light samples") << ", strategy "
+            << int(strategy) << ", standard error " << e.standard_error;
+      }
     }
+  }
+}
+
+// A rough metal floor under the map: BSDF directions by the visible normals (mixed with the
+// cosine) and by the cosine alone are two unbiased estimates of the same radiance, under
+// BSDF sampling alone and under MIS; they agree within four standard errors of their
+// difference.
+TEST(EnvironmentMap, VisibleNormalAndCosineSamplingAgreeOnAGlossyFloor) {
+  Scene scene = grey_scene({floor_mesh()});
+  scene.materials[0].metallic = 1, scene.materials[0].specular = 1, scene.materials[0].roughness = 0.5f;
+  scene.environment = sun_map(0.3f);
+  const Lit lit(std::move(scene));
+  const glm::vec3 origin(1, 0.5f, 2), direction = glm::normalize(glm::vec3(0.3f, -1, 0.4f));
+  for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::bsdf_only}) {
+    PathSettings vndf{3, 0, strategy}, cosine = vndf;
+    cosine.visible_normals = false;
+    const test::Estimate a = test::estimate_radiance(lit.view(), make_sequence("sobol-owen", 6), origin, direction,
+                                                     vndf, trials, 4096);
+    const test::Estimate b = test::estimate_radiance(lit.view(), make_sequence("sobol-owen", 7), origin, direction,
+                                                     cosine, trials, 4096);
+    const double apart = std::hypot(a.standard_error, b.standard_error);
+    EXPECT_GT(a.mean, 0.01);
+    EXPECT_NEAR(a.mean, b.mean, 4 * apart + 1e-5 * a.mean)
+        << "strategy " << int(strategy) << ": vndf " << a.mean << " +- " << a.standard_error << ", cosine " << b.mean
+        << " +- " << b.standard_error;
   }
 }
 
