@@ -11,7 +11,8 @@ matrices), animations (LINEAR and STEP, with a camera shutter), data URI buffers
 .bin files, binary .glb, file names with spaces, KHR_materials_emissive_strength, samplers and
 wrap modes, several scenes with a default one, indices of all three component types,
 non-indexed primitives, several primitives per mesh, instancing, cameras with and without
-aspectRatio; KHR_lights_punctual point, spot and directional lights, one on an animated node;
+aspectRatio; COLOR_0 multiplying the base colour; KHR_materials_ior; KHR_lights_punctual
+point, spot and directional lights, one on an animated node;
 KHR_texture_transform; normalTexture; metallic-roughness with its texture and
 KHR_materials_specular; alphaMode MASK (by factor and by texture alpha) and BLEND;
 doubleSided false and true seen from the back. Then the material extensions pmjtrace does not
@@ -391,7 +392,7 @@ def normalized_attributes(out):
         positions, normals, triangles = quads(*corners)
         top = 255 if uv_type == UNSIGNED_BYTE else 65535
         uv_stride = 4 if uv_type == UNSIGNED_BYTE else None  # 2 bytes of padding per element
-        colours = np.tile(np.array([[1.0, 0.9, 0.8, 1.0]]), (4, 1)) * top
+        colours = np.tile(np.array([[0.5, 0.5, 0.5, 1.0]]), (4, 1)) * top  # halves the base colour
         primitives.append({
             "attributes": {"POSITION": s.accessor(positions, "VEC3", "float", bounds=True),
                            "NORMAL": s.accessor(normals, "VEC3", "float"),
@@ -822,6 +823,46 @@ def quantization(required):
 
 # --- lights, materials and their textures: what the sample models use beyond core glTF ---
 
+def half_base(out):
+    """The usual textured scene, its base colour factor halved: the picture a vertex colour of
+    0.5 draws."""
+    s = basic(GENERATOR, "half-base", textured=True)
+    s.gltf["materials"][-1]["pbrMetallicRoughness"]["baseColorFactor"][:3] = [0.4, 0.4, 0.4]
+    s.write(out / "half-base.gltf")
+    return case("half-base", "half-base.gltf", "the usual textured scene at half its base colour")
+
+
+def vertex_colours(out):
+    """COLOR_0 as float VEC3, 0.5 at every vertex: it multiplies the base colour."""
+    s = Scene(GENERATOR, "vertex-colours")
+    add_camera(s)
+    add_light(s)
+    positions, normals, triangles = quads(*SCREEN_CORNERS)
+    attributes = s.geometry(positions, normals, QUAD_UVS)
+    attributes["COLOR_0"] = s.accessor(np.full((4, 3), 0.5), "VEC3", "float")
+    material = grey(s, texture=s.texture("checker.png", checker()))
+    s.add_node({"name": "screen", "mesh": s.primitive_mesh("screen", [
+        {"attributes": attributes, "indices": s.indices(triangles), "material": material, "mode": TRIANGLES}])})
+    s.write(out / "vertex-colours.gltf")
+    return case("vertex-colours", "vertex-colours.gltf", "COLOR_0 (float VEC3) multiplying the base colour")
+
+
+def dielectric(name, ior=None):
+    def make(out):
+        """The usual textured scene, its screen glTF's dielectric (specular layer on), with
+        KHR_materials_ior's index when given."""
+        s = basic(GENERATOR, name, textured=True)
+        material = s.gltf["materials"][-1]
+        material.pop("extensions")  # the writer's Lambertian: specularFactor 0
+        material["pbrMetallicRoughness"]["roughnessFactor"] = 0.5
+        if ior is not None:
+            s.use_extension("KHR_materials_ior")
+            material["extensions"] = {"KHR_materials_ior": {"ior": ior}}
+        s.write(out / f"{name}.gltf")
+        return case(name, f"{name}.gltf", "glTF's dielectric, roughness 0.5" +
+                    ("" if ior is None else f", KHR_materials_ior {ior}"))
+    return make
+
 def add_punctual(s, light, **node):
     """A KHR_lights_punctual light on a root node of its own (shining down its -z)."""
     s.use_extension("KHR_lights_punctual")
@@ -1015,6 +1056,8 @@ CASES = [interleaved, sparse, normalized_attributes, two_uv_sets, hierarchy, ani
          indices_of(UNSIGNED_BYTE), indices_of(UNSIGNED_SHORT), indices_of(UNSIGNED_INT), non_indexed,
          multi_primitive, instancing, camera_aspect(1.5, "camera-aspect"), camera_aspect(None, "camera-no-aspect"),
          *(make(required) for make in (draco, basisu, meshopt, quantization, webp) for required in (True, False)),
+         half_base, vertex_colours, dielectric("dielectric"), dielectric("ior-default", 1.5),
+         dielectric("ior-water", 1.33),
          punctual("point"), punctual("spot"), punctual("directional"), animated_light,
          texture_transform("texture-transform-shift", {"offset": [1.0, -2.0]},
                            "KHR_texture_transform: a shift by whole periods of a repeating texture"),
@@ -1039,7 +1082,9 @@ CASES = [interleaved, sparse, normalized_attributes, two_uv_sets, hierarchy, ani
 # reference's. A misread attribute or texture moves them far (the checker's texels are 40 and
 # 220 of 255); sampling noise and the JPEG's loss move them by a few percent at most.
 SAME_PICTURE = {
-    "separate-bin": ["interleaved", "normalized-attributes", "embedded", "glb", "spaces-percent-encoded",
+    "half-base": ["normalized-attributes", "vertex-colours"],
+    "dielectric": ["ior-default"],
+    "separate-bin": ["interleaved", "embedded", "glb", "spaces-percent-encoded",
                      "spaces-raw", "subfolders", "jpeg-texture", "basisu-optional", "webp-optional",
                      "texture-transform-shift", "alpha-mask-cut", "alpha-blend", "single-sided",
                      *(extension.lower() for extension in UNSUPPORTED_MATERIALS)],

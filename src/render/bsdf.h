@@ -40,10 +40,17 @@ struct SurfaceBsdf {
   float f90 = 0;       // and at grazing incidence
 };
 
+// The dielectric's Fresnel at normal incidence for its index of refraction (KHR_materials_ior;
+// glTF's default 1.5 gives 0.04), from air; 0, the extension's infinite index, gives 1.
+inline float dielectric_f0(float ior) {
+  const float r = (ior - 1.0f) / (ior + 1.0f);
+  return r * r;
+}
+
 inline SurfaceBsdf surface_bsdf(glm::vec3 base, float metallic, float roughness, float specular,
-                                glm::vec3 specular_colour) {
+                                glm::vec3 specular_colour, float ior = 1.5f) {
   return {base, metallic, std::max(roughness * roughness, min_alpha),
-          glm::min(0.04f * specular_colour, glm::vec3(1.0f)) * specular, specular};
+          glm::min(dielectric_f0(ior) * specular_colour, glm::vec3(1.0f)) * specular, specular};
 }
 
 // A vertex whose BRDF is zero ends its path.

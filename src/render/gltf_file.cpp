@@ -148,7 +148,8 @@ void check_json_depth(std::string_view json, const std::string& path) {
 
 // Extensions whose meaning the renderer models, or can do without when they are optional.
 const std::set<std::string> supported_extensions = {"KHR_materials_emissive_strength", "KHR_materials_specular",
-                                                     "KHR_lights_punctual", "KHR_texture_transform"};
+                                                     "KHR_materials_ior", "KHR_lights_punctual",
+                                                     "KHR_texture_transform"};
 
 // Every buffer view inside its buffer, in arithmetic that cannot wrap.
 void check_buffer_views(const tinygltf::Model& model, const std::string& path) {

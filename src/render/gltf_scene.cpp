@@ -99,7 +99,6 @@ class Loader {
         out.normal_scale = float(m.normalTexture.scale);
         if (!std::isfinite(out.normal_scale)) fail(name + " normalTexture: scale must be finite");
       }
-      if (m.occlusionTexture.index >= 0) warn(name + ": occlusionTexture is ignored");
       out.emission_texture = texture_slot(m.emissiveTexture, name + " emissiveTexture", scene, Encoding::srgb);
       read_alpha(m, name, out);
       out.double_sided = m.doubleSided;
@@ -110,6 +109,8 @@ class Loader {
           if (!std::isfinite(strength) || strength < 0) fail(name + ": emissiveStrength must be finite and non-negative");
         } else if (ext == "KHR_materials_specular") {
           read_specular(value, name + " KHR_materials_specular", out);
+        } else if (ext == "KHR_materials_ior") {
+          read_ior(value, name + " KHR_materials_ior", out);
         } else {
           unsupported(ext, name);
         }
@@ -150,6 +151,16 @@ class Loader {
   float unit_factor(double value, const std::string& what) const {
     if (!(value >= 0 && value <= 1)) fail(what + ": must be in [0, 1], not " + number(value));
     return float(value);
+  }
+
+  // KHR_materials_ior: 1.5 unless given; 0 stands for an infinite index (a mirror-like f0 of 1).
+  void read_ior(const tinygltf::Value& value, const std::string& what, Material& out) {
+    if (!value.IsObject()) fail(what + ": must be an object");
+    if (!value.Has("ior")) return;
+    const auto& ior = value.Get("ior");
+    const double v = ior.IsNumber() ? ior.GetNumberAsDouble() : NAN;
+    if (!(v == 0 || (v >= 1 && v <= 1e6))) fail(what + ": ior must be 0 or in [1, 1e6], not " + number(v));
+    out.ior = float(v);  // dielectric_f0(0) is 1, as the extension means
   }
 
   // KHR_materials_specular's factors; its textures are not read.
@@ -545,6 +556,7 @@ class Loader {
         if (!std::isfinite(glm::value_ptr(worlds[k])[i])) fail(name + ": transform is not finite");
     }
     if (node.mesh >= 0) add_mesh(node.mesh, worlds, name, scene);
+    if (node.mesh >= 0 && node.skin >= 0) warn(name + ": skins are not supported; its mesh is rendered in its bind pose");
     if (auto light = node.extensions.find("KHR_lights_punctual"); light != node.extensions.end())
       add_light(light->second, worlds, name, scene);
     if (node.camera >= 0) consider_camera(node, worlds, name, scene, options);
@@ -730,18 +742,43 @@ class Loader {
       if (v.count != out.positions.size()) fail(name + ": " + attribute + " and POSITION counts differ");
       auto& uvs = out.uvs[set];
       uvs.resize(v.count);
-      for (size_t i = 0; i < v.count; ++i) {
-        const unsigned char* p = v.element(i);
-        for (int c = 0; c < 2; ++c) {
-          float value;
-          if (v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) std::memcpy(&value, p + 4 * c, 4);
-          else if (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) value = p[c] / 255.0f;
-          else { uint16_t s16; std::memcpy(&s16, p + 2 * c, 2); value = s16 / 65535.0f; }
-          if (!std::isfinite(value)) fail(name + " " + attribute + ": element " + std::to_string(i) + " is not finite");
-          uvs[i][c] = value;
-        }
-      }
+      for (size_t i = 0; i < v.count; ++i)
+        for (int c = 0; c < 2; ++c) uvs[i][c] = unit_component(v, i, c, name + " " + attribute);
     }
+  }
+
+  // COLOR_0: VEC3 or VEC4, float or normalized unsigned byte or short, clamped to [0, 1].
+  void read_colours(const tinygltf::Primitive& prim, const std::string& name, Mesh& out) {
+    auto it = prim.attributes.find("COLOR_0");
+    if (it == prim.attributes.end()) return;
+    const std::string what = name + " COLOR_0";
+    const bool rgb = it->second >= 0 && size_t(it->second) < model_.accessors.size() &&
+                     model_.accessors[size_t(it->second)].type == TINYGLTF_TYPE_VEC3;
+    const View v = accessor(it->second, what,
+                            {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                            rgb ? 3 : 4);
+    if (v.count != out.positions.size()) fail(name + ": COLOR_0 and POSITION counts differ");
+    out.colours.assign(v.count, glm::vec4(1.0f));
+    for (size_t i = 0; i < v.count; ++i)
+      for (int c = 0; c < (rgb ? 3 : 4); ++c) out.colours[i][c] = std::clamp(unit_component(v, i, c, what), 0.0f, 1.0f);
+  }
+
+  // Component c of element i of a float or normalized unsigned byte or short accessor.
+  float unit_component(const View& v, size_t i, int c, const std::string& what) {
+    const unsigned char* p = v.element(i);
+    float value;
+    if (v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      std::memcpy(&value, p + 4 * c, 4);
+    } else if (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
+      value = p[c] / 255.0f;
+    } else {
+      uint16_t s16;
+      std::memcpy(&s16, p + 2 * c, 2);
+      value = s16 / 65535.0f;
+    }
+    if (!std::isfinite(value)) fail(what + ": element " + std::to_string(i) + " is not finite");
+    return value;
   }
 
   std::vector<glm::vec3> vec3s(int index, const std::string& what) {
@@ -830,6 +867,7 @@ class Loader {
       }
       if (out.normals.empty()) out.normal_steps.clear();
       read_uvs(prim, name, scene, out);
+      read_colours(prim, name, out);
       std::vector<uint32_t> idx;
       if (prim.indices >= 0) idx = indices(prim.indices, name + " indices", out.positions.size());
       else for (uint32_t i = 0; i < out.positions.size(); ++i) idx.push_back(i);

@@ -206,14 +206,13 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
                          surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
       }
       if (segments >= settings.max_segments) continue;
-      const glm::vec3 albedo =
-          surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.albedo, material.albedo_texture);
+      const glm::vec3 albedo = base_colour(view.scene, mesh, tri, hit.u, hit.v);
       SurfaceBsdf bsdf{albedo};
       if (glossy) {
         const glm::vec3 texel =
             surface_colour(view.scene, mesh, tri, hit.u, hit.v, glm::vec3(1.0f), material.metallic_roughness_texture);
         bsdf = surface_bsdf(albedo, material.metallic * texel.z, material.roughness * texel.y, material.specular,
-                            material.specular_colour);
+                            material.specular_colour, material.ior);
       }
       if (!reflects(bsdf)) continue;
       // The shading frame faces the incoming ray, as the vertex's facing normal does.

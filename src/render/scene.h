@@ -35,6 +35,7 @@ struct Material {
   float metallic = 0.0f, roughness = 1.0f;     // factors
   float specular = 0.0f;                       // KHR_materials_specular specularFactor
   glm::vec3 specular_colour{1.0f};             // its specularColorFactor
+  float ior = 1.5f;                            // KHR_materials_ior
   glm::vec3 emission{0.0f};  // emitted radiance of the front face (factor x strength)
   // Multiply the factors: base colour and emission (sRGB), metallic (B) and roughness (G).
   TextureSlot albedo_texture, emission_texture, metallic_roughness_texture;
@@ -85,6 +86,8 @@ struct Mesh {
   // Where the material has a normal map: per vertex, the directions of increasing u and v of
   // its texture coordinates (at shutter open), unnormalised: the tangent frame's axes.
   std::vector<glm::vec3> tangents, bitangents;
+  // COLOR_0, linear RGBA per vertex: multiplies the base colour and its alpha. Empty: white.
+  std::vector<glm::vec4> colours;
 
   bool moving() const { return !steps.empty(); }
   glm::vec3 vertex(uint32_t i, float time) const {
@@ -193,12 +196,25 @@ inline glm::vec3 surface_colour(const Scene& scene, const Mesh& mesh, glm::uvec3
   return factor * scene.textures[slot.texture].lookup(texture_coordinates(mesh, tri, u, v, slot));
 }
 
+// The vertex colour at barycentrics (u, v) of a triangle: white where the mesh has none.
+inline glm::vec4 vertex_colour(const Mesh& mesh, glm::uvec3 tri, float u, float v) {
+  if (mesh.colours.empty()) return glm::vec4(1.0f);
+  return (1 - u - v) * mesh.colours[tri.x] + u * mesh.colours[tri.y] + v * mesh.colours[tri.z];
+}
+
+// The base colour: factor times texture times vertex colour.
+inline glm::vec3 base_colour(const Scene& scene, const Mesh& mesh, glm::uvec3 tri, float u, float v) {
+  const Material& material = scene.materials[mesh.material];
+  return surface_colour(scene, mesh, tri, u, v, material.albedo, material.albedo_texture) *
+         glm::vec3(vertex_colour(mesh, tri, u, v));
+}
+
 // Whether a masked material's surface is there at barycentrics (u, v) of a triangle: its
-// base colour alpha reaches the cutoff.
+// base colour alpha (factor, texture and vertex colour) reaches the cutoff.
 inline bool surface_present(const Scene& scene, const Mesh& mesh, glm::uvec3 tri, float u, float v) {
   const Material& material = scene.materials[mesh.material];
   if (!material.masked) return true;
-  float alpha = material.alpha;
+  float alpha = material.alpha * vertex_colour(mesh, tri, u, v).w;
   if (const TextureSlot& slot = material.albedo_texture; slot.texture >= 0)
     alpha *= scene.textures[slot.texture].alpha_lookup(texture_coordinates(mesh, tri, u, v, slot));
   return alpha >= material.alpha_cutoff;

@@ -36,6 +36,7 @@ struct TestMesh {
   std::vector<glm::vec2> uvs;  // TEXCOORD_0 when not empty
   // Keyframes (time, translation) of the mesh's node, linearly interpolated; none: static.
   std::vector<std::pair<float, glm::vec3>> translation_keys = {};
+  std::vector<glm::vec4> colours = {};  // COLOR_0 (float RGBA) when not empty
 };
 
 struct TestCamera {
@@ -121,7 +122,7 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
               << R"(,"type":"SCALAR"})";
     int position = accessor, indices = accessor + 1;
     view += 2, accessor += 2;
-    std::string uv_attribute;
+    std::string extra_attributes;
     if (!mesh.uvs.empty()) {
       size_t uv_offset = buffer.size();
       append(mesh.uvs.data(), mesh.uvs.size() * sizeof(glm::vec2));
@@ -129,10 +130,20 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
             << mesh.uvs.size() * sizeof(glm::vec2) << "}";
       accessors << R"(,{"bufferView":)" << view << R"(,"componentType":5126,"count":)" << mesh.uvs.size()
                 << R"(,"type":"VEC2"})";
-      uv_attribute = R"(,"TEXCOORD_0":)" + std::to_string(accessor);
+      extra_attributes = R"(,"TEXCOORD_0":)" + std::to_string(accessor);
       ++view, ++accessor;
     }
-    mesh_json << (m ? "," : "") << R"({"primitives":[{"attributes":{"POSITION":)" << position << uv_attribute
+    if (!mesh.colours.empty()) {
+      size_t colour_offset = buffer.size();
+      append(mesh.colours.data(), mesh.colours.size() * sizeof(glm::vec4));
+      views << R"(,{"buffer":0,"byteOffset":)" << colour_offset << R"(,"byteLength":)"
+            << mesh.colours.size() * sizeof(glm::vec4) << "}";
+      accessors << R"(,{"bufferView":)" << view << R"(,"componentType":5126,"count":)" << mesh.colours.size()
+                << R"(,"type":"VEC4"})";
+      extra_attributes += R"(,"COLOR_0":)" + std::to_string(accessor);
+      ++view, ++accessor;
+    }
+    mesh_json << (m ? "," : "") << R"({"primitives":[{"attributes":{"POSITION":)" << position << extra_attributes
               << R"(},"indices":)" << indices << R"(,"material":)" << mesh.material << "}]}";
     nodes << (m ? "," : "") << R"({"name":"mesh)" << m << R"(","mesh":)" << m << "}";
     animate(mesh.translation_keys, int(m));

@@ -130,6 +130,17 @@ TEST(HitFilters, TextureAlphaCutsOutWhereItIsBelowTheCutoff) {
   }
 }
 
+// Vertex colours' alpha multiplies too: 0 on the quad's left edge, 1 on its right, it reaches
+// 0.5 at x = 0.
+TEST(HitFilters, VertexAlphaCutsOutToo) {
+  Material masked;
+  masked.masked = true;
+  Scene scene = quad_before_wall(masked);
+  scene.meshes[0].colours = {{1, 1, 1, 0}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 0}};
+  const RayTracer tracer(scene);
+  for (const float x : {-0.5f, -0.05f, 0.05f, 0.5f}) EXPECT_EQ(seen_at(tracer, x, 0.3f).mesh, x > 0 ? 0u : 1u) << x;
+}
+
 // Packets of random rays through a stack of single-sided and masked quads find what single
 // rays find, lane by lane.
 TEST(HitFilters, PacketsFindWhatSingleRaysFind) {

@@ -219,6 +219,44 @@ TEST_F(SceneLoading, AlphaModesAndSidedness) {
   expect_error(floor_json("1.5", R"("alphaMode":"MASK",)"), "baseColorFactor alpha: must be in [0, 1]");
 }
 
+// KHR_materials_ior sets the dielectric's index (1.5 by default; 0, the extension's infinite
+// index, is kept as 0, whose f0 is 1); an index in (0, 1) is refused.
+TEST_F(SceneLoading, IndexOfRefraction) {
+  auto floor_of = [&](const std::string& ior) {
+    const Scene scene = load_text(replaced(good_json(), R"("KHR_materials_specular":{"specularFactor":0}})",
+                                           R"("KHR_materials_specular":{"specularFactor":0},"KHR_materials_ior":)" + ior + "}"));
+    return scene.materials[scene.meshes[0].material];
+  };
+  EXPECT_FLOAT_EQ(load_text(good_json()).materials[0].ior, 1.5f);
+  EXPECT_FLOAT_EQ(floor_of(R"({"ior":1.33})").ior, 1.33f);
+  EXPECT_FLOAT_EQ(floor_of(R"({"ior":0})").ior, 0.0f);
+  EXPECT_FLOAT_EQ(floor_of("{}").ior, 1.5f);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  expect_error(replaced(good_json(), R"("KHR_materials_specular":{"specularFactor":0}})",
+                        R"("KHR_materials_specular":{"specularFactor":0},"KHR_materials_ior":{"ior":0.5}})"),
+               "KHR_materials_ior: ior must be 0 or in [1, 1e6], not 0.5");
+}
+
+// COLOR_0 multiplies the base colour and its alpha: read as given, clamped to [0, 1], and
+// interpolated over the triangle.
+TEST_F(SceneLoading, VertexColours) {
+  auto meshes = lit_floor();
+  meshes[0].colours = {{0.5f, 0.25f, 1.0f, 1.0f}, {2.0f, 0.0f, 0.0f, 0.5f}, {0, 0, 0, 0}, {1, 1, 1, 1}};
+  const Scene scene = load_text(test::gltf_json(meshes, floor_and_light, &camera));
+  const Mesh& floor = scene.meshes[0];
+  ASSERT_EQ(floor.colours.size(), 4u);
+  EXPECT_EQ(floor.colours[0], glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+  EXPECT_EQ(floor.colours[1], glm::vec4(1.0f, 0.0f, 0.0f, 0.5f));  // clamped
+  EXPECT_TRUE(scene.meshes[1].colours.empty());
+  const glm::uvec3 tri = floor.triangles[0];
+  const glm::vec3 expected = 0.5f * glm::vec3((floor.colours[tri.x] + floor.colours[tri.y]) * 0.5f);
+  const glm::vec3 base = base_colour(scene, floor, tri, 0.5f, 0.0f);
+  EXPECT_NEAR(base.x, expected.x, 1e-6f);
+  EXPECT_NEAR(base.y, expected.y, 1e-6f);
+  EXPECT_NEAR(base.z, expected.z, 1e-6f);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+}
+
 TEST_F(SceneLoading, NodeThatIsItsOwnChild) {
   expect_error(replaced(good_json(), R"({"name":"mesh1","mesh":1})", R"({"name":"mesh1","mesh":1,"children":[1]})"),
                "node 1 lists itself as a child");
