@@ -162,8 +162,9 @@ def animated(b):
 
 
 def hierarchy(b):
-    """Interleaved positions and normals (byteStride 24), 32-bit indices with a degenerate
-    triangle, a mirrored subtree under a matrix, a lines primitive, ignored material features,
+    """Interleaved positions and normals (byteStride 24), normalized COLOR_0, 32-bit indices with
+    a degenerate triangle, a mirrored subtree under a matrix, a lines primitive, alpha modes,
+    KHR_materials_ior and ignored material features,
     a second scene chosen by "scene", and no camera (the loader frames the bounds)."""
     interleaved = []
     for i in range(4):
@@ -174,13 +175,17 @@ def hierarchy(b):
     b.gltf["accessors"][position].update(min=[-1, 0, -1], max=[1, 0, 1])
     indices = b.accessor("SCALAR", UNSIGNED_INT, [0, 2, 1, 0, 3, 2, 1, 1, 2])
     lines = b.accessor("SCALAR", UNSIGNED_BYTE, [0, 1, 1, 2, 2, 3, 3, 0])
+    colours = b.accessor("VEC4", UNSIGNED_BYTE, [255, 128, 0, 255] * 2 + [0, 0, 255, 64] * 2, normalized=True)
     b.gltf["meshes"].append({"name": "interleaved", "primitives": [
-        {"attributes": {"POSITION": position, "NORMAL": normal}, "indices": indices, "material": 0},
+        {"attributes": {"POSITION": position, "NORMAL": normal, "COLOR_0": colours}, "indices": indices,
+         "material": 0},
         {"attributes": {"POSITION": position}, "indices": lines, "mode": 1}]})
     b.gltf["materials"][0].update(alphaMode="MASK", alphaCutoff=0.5, normalTexture={"index": 0},
                                   occlusionTexture={"index": 0}, doubleSided=True)
     b.gltf["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = 0.5
-    b.gltf["materials"].append({"name": "unknown extension", "extensions": {"KHR_materials_clearcoat": {}}})
+    b.gltf["materials"][0]["extensions"] = {"KHR_materials_ior": {"ior": 1.33}}
+    b.gltf["materials"].append({"name": "unknown extension", "extensions": {"KHR_materials_clearcoat": {}},
+                                "alphaMode": "BLEND", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.4]}})
     b.gltf["textures"] = [{"source": 5}]
     b.gltf["nodes"] += [
         {"name": "mirror", "matrix": [-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0.5, 0, 1], "children": [3]},
