@@ -122,27 +122,19 @@ inline std::string gltf_json(const std::vector<TestMesh>& meshes, const std::vec
               << R"(,"type":"SCALAR"})";
     int position = accessor, indices = accessor + 1;
     view += 2, accessor += 2;
+    // A float vertex attribute in a view of its own, named in the primitive's attributes.
     std::string extra_attributes;
-    if (!mesh.uvs.empty()) {
-      size_t uv_offset = buffer.size();
-      append(mesh.uvs.data(), mesh.uvs.size() * sizeof(glm::vec2));
-      views << R"(,{"buffer":0,"byteOffset":)" << uv_offset << R"(,"byteLength":)"
-            << mesh.uvs.size() * sizeof(glm::vec2) << "}";
-      accessors << R"(,{"bufferView":)" << view << R"(,"componentType":5126,"count":)" << mesh.uvs.size()
-                << R"(,"type":"VEC2"})";
-      extra_attributes = R"(,"TEXCOORD_0":)" + std::to_string(accessor);
+    auto attribute = [&](const char* name, const float* data, size_t count, int components, const char* type) {
+      const size_t offset = buffer.size(), bytes = count * components * sizeof(float);
+      append(data, bytes);
+      views << R"(,{"buffer":0,"byteOffset":)" << offset << R"(,"byteLength":)" << bytes << "}";
+      accessors << R"(,{"bufferView":)" << view << R"(,"componentType":5126,"count":)" << count
+                << R"(,"type":")" << type << R"("})";
+      extra_attributes += std::string(R"(,")") + name + R"(":)" + std::to_string(accessor);
       ++view, ++accessor;
-    }
-    if (!mesh.colours.empty()) {
-      size_t colour_offset = buffer.size();
-      append(mesh.colours.data(), mesh.colours.size() * sizeof(glm::vec4));
-      views << R"(,{"buffer":0,"byteOffset":)" << colour_offset << R"(,"byteLength":)"
-            << mesh.colours.size() * sizeof(glm::vec4) << "}";
-      accessors << R"(,{"bufferView":)" << view << R"(,"componentType":5126,"count":)" << mesh.colours.size()
-                << R"(,"type":"VEC4"})";
-      extra_attributes += R"(,"COLOR_0":)" + std::to_string(accessor);
-      ++view, ++accessor;
-    }
+    };
+    if (!mesh.uvs.empty()) attribute("TEXCOORD_0", &mesh.uvs[0].x, mesh.uvs.size(), 2, "VEC2");
+    if (!mesh.colours.empty()) attribute("COLOR_0", &mesh.colours[0].x, mesh.colours.size(), 4, "VEC4");
     mesh_json << (m ? "," : "") << R"({"primitives":[{"attributes":{"POSITION":)" << position << extra_attributes
               << R"(},"indices":)" << indices << R"(,"material":)" << mesh.material << "}]}";
     nodes << (m ? "," : "") << R"({"name":"mesh)" << m << R"(","mesh":)" << m << "}";
