@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include <emmintrin.h>
 #include <glm/glm.hpp>
 
 namespace pmj {
@@ -42,12 +43,14 @@ class ExactSum {
   }
 
   void add(float v) {
+    if (add_as_double(double(v))) return;
     const auto [mantissa, exponent] = decompose(v);
     add_scaled(mantissa, exponent, std::signbit(v));
   }
   void add_square(float v) {
+    if (add_as_double(double(v) * double(v))) return;  // 48 bits: exact
     const auto [mantissa, exponent] = decompose(v);
-    add_scaled(mantissa * mantissa, 2 * exponent, false);  // 48 bits: exact
+    add_scaled(mantissa * mantissa, 2 * exponent, false);
   }
 
   ExactSum& operator+=(const ExactSum& o) {
@@ -77,6 +80,16 @@ class ExactSum {
     uint64_t mantissa;
     int exponent;  // |v| = mantissa * 2^exponent
   };
+  // The common case, in a few instructions: x (exact, with at most 53 significant bits)
+  // scaled by 2^F stays exact, and below 2^63 the conversion to an integer rounds it to the
+  // nearest, ties to even, as add_scaled does (the default rounding mode, which nothing
+  // here changes).
+  bool add_as_double(double x) {
+    const double scaled = x * std::ldexp(1.0, F);
+    if (!(std::abs(scaled) < 0x1p63)) return false;
+    bits_ += _mm_cvtsd_si64(_mm_set_sd(scaled));
+    return true;
+  }
   static Parts decompose(float v) {
     const uint32_t bits = std::bit_cast<uint32_t>(v);
     const int biased = int(bits >> 23 & 0xff);

@@ -30,7 +30,7 @@ struct Subtended {
 };
 
 template <class Shape>
-std::optional<Subtended> subtended(const Shape& t, glm::vec3 from) {
+std::optional<Subtended> subtended(const Shape& t, const glm::vec3& from) {
   // A light seen from far off, or nearly edge on, falls below the lower bound, and a bound
   // settles that without the arctangent. The solid angle is the integral over the triangle
   // of h / r^3, where h is the distance from `from` to the triangle's plane and r the
@@ -158,15 +158,15 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
 
 // The choice between triangles keeps the areas at shutter open: only its probabilities
 // must be known, and they are; the density on a moving triangle takes its area at `time`.
-Lights::Shape Lights::shape(const Emitter& e, float time) const {
+const Lights::Shape& Lights::shape(const Emitter& e, float time, Shape& moved) const {
   const Mesh& mesh = scene_.meshes[e.mesh];
   if (!mesh.moving()) return e.shape;
   const glm::uvec3 tri = mesh.triangles[e.triangle];
   const glm::vec3 p0 = mesh.vertex(tri.x, time);
-  return {p0, mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0};
+  return moved = Shape(p0, mesh.vertex(tri.y, time) - p0, mesh.vertex(tri.z, time) - p0);
 }
 
-LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) const {
+LightSample Lights::sample(float choice, Point2 u, const glm::vec3& from, float time) const {
   const double* cdf = source_cdf_.data();
   const size_t s = find_interval(cdf, cdf + source_cdf_.size(), choice);
   const Source& source = sources_[s];
@@ -190,11 +190,12 @@ LightSample Lights::sample(float choice, Point2 u, glm::vec3 from, float time) c
   return {};  // not reached: every case returns
 }
 
-LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float time) const {
+LightSample Lights::sample_triangle(size_t k, Point2 u, const glm::vec3& from, float time) const {
   const Emitter& e = triangles_[k];
   const Mesh& mesh = scene_.meshes[e.mesh];
   const Material& material = scene_.materials[mesh.material];
-  const Shape s = shape(e, time);
+  Shape moved;
+  const Shape& s = shape(e, time, moved);
   const glm::vec3 cross = s.cross(), normal = s.normal;
   glm::vec3 position;
   glm::vec2 b(0.0f);
@@ -223,7 +224,7 @@ LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float ti
   LightSample out;
   const glm::vec3 to_light = position - from;
   const float distance2 = glm::dot(to_light, to_light);
-  out.wi = to_light / std::sqrt(distance2);
+  out.wi = to_light * (1.0f / std::sqrt(distance2));  // one division, not three
   out.position = position;
   const float cos_light = -glm::dot(normal, out.wi);
   if (!(cos_light > 0)) return out;
@@ -235,7 +236,8 @@ LightSample Lights::sample_triangle(size_t k, Point2 u, glm::vec3 from, float ti
   return out;
 }
 
-LightSample Lights::sample_punctual(const PunctualLight& light, float probability, glm::vec3 from, float time) const {
+LightSample Lights::sample_punctual(const PunctualLight& light, float probability, const glm::vec3& from,
+                                           float time) const {
   LightSample out;
   out.delta = true, out.pdf = probability;
   if (light.type == PunctualLight::Type::directional) {
@@ -259,11 +261,13 @@ LightSample Lights::sample_punctual(const PunctualLight& light, float probabilit
   return out;
 }
 
-float Lights::pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time) const {
+float Lights::pdf_area(uint32_t mesh, uint32_t triangle, const glm::vec3& from, const glm::vec3& point,
+                       float time) const {
   if (index_of_[mesh].empty()) return 0.0f;
   const int k = index_of_[mesh][triangle];
   if (k < 0) return 0.0f;
-  const Shape s = shape(triangles_[k], time);
+  Shape moved;
+  const Shape& s = shape(triangles_[k], time, moved);
   if (const auto seen = subtended(s, from)) {
     const glm::dvec3 w = glm::dvec3(point) - glm::dvec3(from), n(s.normal);
     const double d2 = glm::dot(w, w);

@@ -42,10 +42,12 @@ class Lights {
 
   bool empty() const { return sources_.empty(); }
   // `choice` picks the light, `u` the point on it, as seen from `from`, at normalised
-  // shutter time `time`.
-  LightSample sample(float choice, Point2 u, glm::vec3 from, float time = 0.0f) const;
+  // shutter time `time`. (Points by reference: the callers' are in memory already, and a
+  // vec3 passed by value makes a round trip through the stack that stalls its loads.)
+  LightSample sample(float choice, Point2 u, const glm::vec3& from, float time = 0.0f) const;
   // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
-  float pdf_area(uint32_t mesh, uint32_t triangle, glm::vec3 from, glm::vec3 point, float time = 0.0f) const;
+  float pdf_area(uint32_t mesh, uint32_t triangle, const glm::vec3& from, const glm::vec3& point,
+                 float time = 0.0f) const;
   // The solid-angle density with which sample() returns the environment in `direction`.
   float pdf_environment(glm::vec3 direction) const;
 
@@ -58,6 +60,7 @@ class Lights {
     float area;
     glm::dvec3 centroid;
     double radius;
+    Shape() = default;
     Shape(glm::vec3 p0, glm::vec3 edge1, glm::vec3 edge2);
     glm::vec3 cross() const { return glm::cross(edge1, edge2); }
   };
@@ -73,10 +76,11 @@ class Lights {
     size_t first, end;
   };
 
-  // The emitter at `time`.
-  Shape shape(const Emitter& e, float time) const;
-  LightSample sample_triangle(size_t k, Point2 u, glm::vec3 from, float time) const;
-  LightSample sample_punctual(const PunctualLight& light, float probability, glm::vec3 from, float time) const;
+  // The emitter at `time`: its shape at shutter open, unless its mesh moves, when it is
+  // made in `moved`.
+  const Shape& shape(const Emitter& e, float time, Shape& moved) const;
+  LightSample sample_triangle(size_t k, Point2 u, const glm::vec3& from, float time) const;
+  LightSample sample_punctual(const PunctualLight& light, float probability, const glm::vec3& from, float time) const;
 
   const Scene& scene_;
   std::vector<Emitter> triangles_;

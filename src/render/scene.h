@@ -205,8 +205,8 @@ inline glm::vec4 vertex_colour(const Mesh& mesh, glm::uvec3 tri, float u, float 
 // The base colour: factor times texture times vertex colour.
 inline glm::vec3 base_colour(const Scene& scene, const Mesh& mesh, glm::uvec3 tri, float u, float v) {
   const Material& material = scene.materials[mesh.material];
-  return surface_colour(scene, mesh, tri, u, v, material.albedo, material.albedo_texture) *
-         glm::vec3(vertex_colour(mesh, tri, u, v));
+  const glm::vec3 colour = surface_colour(scene, mesh, tri, u, v, material.albedo, material.albedo_texture);
+  return mesh.colours.empty() ? colour : colour * glm::vec3(vertex_colour(mesh, tri, u, v));
 }
 
 // Whether a masked material's surface is there at barycentrics (u, v) of a triangle: its

@@ -81,6 +81,32 @@ TEST(ExactSum, SquaresAreExactProducts) {
   EXPECT_EQ(s.value(), 9.0 + 0.25 + big * big);
 }
 
+// add() and add_square() take a short path where the scaled value fits 64 bits: it gives
+// the bits the general one does, at both resolutions, on either side of the switch and in
+// the rounding ties of each (every sample converted through mantissa and exponent alone).
+TEST(ExactSum, ShortPathEqualsTheGeneralOne) {
+  std::vector<float> samples = awkward_samples(4, 20000);
+  for (float x : {0x1p1f, 0x1.fffffep0f, 0x1p15f, 0x1.6a09e6p15f, 0x1.6a09e8p15f, 0x1p-63f, 0x1.8p-63f, 0x1.8p-17f})
+    samples.insert(samples.end(), {x, -x});
+  auto general = [](auto& sum, float x, bool square) {
+    int exponent;
+    const uint64_t mantissa = uint64_t(std::ldexp(std::abs(std::frexp(x, &exponent)), 24));
+    if (square) sum.add_scaled(mantissa * mantissa, 2 * (exponent - 24), false);
+    else sum.add_scaled(mantissa, exponent - 24, std::signbit(x));
+  };
+  for (float x : samples) {
+    Sum fast, slow;
+    fast.add(x), general(slow, x, false);
+    EXPECT_EQ(fast, slow) << x;
+    ExactSum<PixelSums::square_fraction_bits> fast_square, slow_square;
+    fast_square.add_square(x), general(slow_square, x, true);
+    EXPECT_EQ(fast_square, slow_square) << x;
+    ExactSum<2> coarse, coarse_slow;  // every sample below 2^-3 rounds here
+    coarse.add(x), general(coarse_slow, x, false);
+    EXPECT_EQ(coarse, coarse_slow) << x;
+  }
+}
+
 TEST(ExactSum, RoundTripsThroughWords) {
   for (float x : awkward_samples(3, 64)) {
     Sum s;
