@@ -4,10 +4,9 @@
 # command line. The python statistical tests (reference, findings, screen_space, adaptive) are
 # left out: they take ~7 minutes uninstrumented, the instrumented renderer is ~10x slower, and
 # they run the renderer code that the end_to_end renders and the statistical GoogleTests
-# already run under the sanitizers. On 2 cores the build takes ~4.5 minutes and the run ~3.
+# already run under the sanitizers. On 2 cores the build takes ~8 minutes and the run ~7.
 #
-# The tree is built with this tree's compiler (GCC on Debian; src/bench/lane_wavefront.cpp's
-# `#pragma GCC target` does not compile with clang).
+# The tree is built with this tree's compiler, so that both trees compile the same code.
 #
 # sanitize.configure and sanitize.build set up the fixture sanitize.tests needs, so
 # `ctest -L sanitize` builds the tree first and a failed build skips the run. The sanitized
