@@ -192,7 +192,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       }
       const Mesh& mesh = view.scene.meshes[hit.mesh];
       const Material& material = view.scene.materials[mesh.material];
-      const PathVertex vertex = path_vertex(mesh, hit, path.direction, path.time);
+      const PathVertex vertex = path_vertex(mesh, view.tracer.faces(hit.mesh), hit, path.direction, path.time);
       const glm::uvec3 tri = vertex.triangle;
       if (material.emissive() && vertex.cos_out > 0) {
         float weight = 1.0f;

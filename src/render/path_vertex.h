@@ -2,9 +2,10 @@
 // here (the integrator and the benchmarks' bare tracers) computes the same way.
 #pragma once
 
+#include <span>
+
 #include <glm/glm.hpp>
 
-#include "render/geometry.h"
 #include "render/ray_tracer.h"
 #include "render/scene.h"
 
@@ -19,14 +20,16 @@ struct PathVertex {
   float magnitude;      // the triangle's vertex_magnitude, for offsetting rays
 };
 
-// The vertex where a ray of unit `direction` met `hit` on `mesh` at shutter time `time`.
-inline PathVertex path_vertex(const Mesh& mesh, const Hit& hit, glm::vec3 direction, float time) {
+// The vertex where a ray of unit `direction` met `hit` on `mesh` at shutter time `time`;
+// `faces` are the mesh's (RayTracer::faces), or empty where it moves.
+inline PathVertex path_vertex(const Mesh& mesh, std::span<const Face> faces, const Hit& hit, glm::vec3 direction,
+                              float time) {
   const glm::uvec3 tri = mesh.triangles[hit.triangle];
   const glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
-  const glm::vec3 ng = face_normal(p0, p1, p2);
-  const float cos_out = -glm::dot(ng, direction);
-  return {tri, (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2, ng, cos_out > 0 ? ng : -ng, cos_out,
-          vertex_magnitude(p0, p1, p2)};
+  const Face face = faces.empty() ? face_of(p0, p1, p2) : faces[hit.triangle];
+  const float cos_out = -glm::dot(face.normal, direction);
+  return {tri, (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2, face.normal, cos_out > 0 ? face.normal : -face.normal,
+          cos_out, face.magnitude};
 }
 
 // The origin of a ray leaving the vertex in direction wi.

@@ -108,8 +108,14 @@ RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
   if (intersection == Intersection::watertight) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   filtered_.reserve(scene.meshes.size());  // Embree keeps pointers into it
+  faces_.resize(scene.meshes.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
+    if (!mesh.moving()) {
+      faces_[m].reserve(mesh.triangles.size());
+      for (const glm::uvec3 t : mesh.triangles)
+        faces_[m].push_back(face_of(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]));
+    }
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // A moving mesh gives Embree one vertex buffer per time step.
     const auto& steps = mesh.moving() ? mesh.steps : std::vector<std::vector<glm::vec3>>{mesh.positions};

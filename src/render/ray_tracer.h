@@ -12,6 +12,7 @@
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
 
+#include "render/geometry.h"
 #include "render/scene.h"
 
 namespace pmj {
@@ -48,6 +49,23 @@ struct SurfaceOf {
   const Mesh* mesh;
 };
 
+// The largest coordinate magnitude of a triangle's vertices: the scale of the rounding
+// error in a point interpolated on it, and in Embree's intersection test against it.
+inline float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
+  glm::vec3 m = glm::max(glm::max(glm::abs(p0), glm::abs(p1)), glm::abs(p2));
+  return glm::max(glm::max(m.x, m.y), m.z);
+}
+
+// What a point on a triangle needs of it beyond the point itself: its unit normal (front side
+// by winding, geometry.h's face_normal) and its vertex_magnitude.
+struct Face {
+  glm::vec3 normal;
+  float magnitude;
+};
+inline Face face_of(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
+  return {face_normal(p0, p1, p2), vertex_magnitude(p0, p1, p2)};
+}
+
 // Traces the scene as it stands when constructed, and reads it while tracing (the
 // materials of meshes with cut-outs or single-sided faces): the scene must outlive it.
 // Single rays are not camera rays.
@@ -69,6 +87,10 @@ class RayTracer {
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Lanes per packet: 16 with AVX-512, 8 with AVX2, 4 otherwise (Embree's native widths).
   int packet_width() const { return packet_width_; }
+  // The faces of static mesh `mesh`, computed once: a path's every vertex needs its face, and
+  // a cross product, a square root and a division per hit are a tenth of a render's time.
+  // Empty for a moving mesh, whose faces change with time.
+  std::span<const Face> faces(uint32_t mesh) const { return faces_[mesh]; }
 
  private:
   template <int N>
@@ -79,6 +101,7 @@ class RayTracer {
   RTCDevice device_;
   RTCScene scene_;
   std::vector<SurfaceOf> filtered_;  // the meshes whose hits Embree asks about
+  std::vector<std::vector<Face>> faces_;
   int packet_width_ = 4;
 };
 
@@ -86,13 +109,6 @@ class RayTracer {
 // keeps scenes inside that (geometry.h); this is the last guard, for what arithmetic on
 // the way could still make of a ray. An untraceable ray hits nothing and is occluded.
 bool traceable(glm::vec3 origin, glm::vec3 direction, float t_max);
-
-// The largest coordinate magnitude of a triangle's vertices: the scale of the rounding
-// error in a point interpolated on it, and in Embree's intersection test against it.
-inline float vertex_magnitude(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
-  glm::vec3 m = glm::max(glm::max(glm::abs(p0), glm::abs(p1)), glm::abs(p2));
-  return glm::max(glm::max(m.x, m.y), m.z);
-}
 
 // The origin for a ray leaving surface point p (on a face with unit geometric normal ng whose
 // vertex_magnitude is `magnitude`) in direction d: pushed off along the normal, to d's side,
