@@ -128,7 +128,7 @@ class PathBuffers {
   std::vector<Ray> rays_;
   std::vector<Hit> hits_;
   ScatterLanes scattering_;  // the vertices where paths scatter
-  std::vector<Point2> choices_, light_points_, bsdf_points_;
+  std::vector<Point2> light_points_;
   std::vector<Ray> shadow_rays_;
   std::vector<uint8_t> blocked_;
   std::vector<Shadowed> shadowed_;
@@ -163,9 +163,13 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
 
     b.rays_.resize(b.active_.size());
     b.hits_.resize(b.active_.size());
+    // Field by field: a Ray made whole and copied in is written in pieces and read back in
+    // wider loads, which stall on the pieces (a twentieth of the render's time).
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const auto& path = b.paths_[b.active_[k]];
-      b.rays_[k] = {path.origin, path.direction, std::numeric_limits<float>::infinity(), path.time, segments == 1};
+      Ray& ray = b.rays_[k];
+      ray.origin = path.origin, ray.direction = path.direction;
+      ray.t_max = std::numeric_limits<float>::infinity(), ray.time = path.time, ray.from_camera = segments == 1;
     }
     clock.lap(&PathProfile::rest);
     view.tracer.intersect(b.rays_, b.hits_);
@@ -236,24 +240,21 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     clock.lap(&PathProfile::rest);
 
     const bool samples_bsdf = !(last && samples_lights);
-    b.choices_.resize(scattering);
-    samples.draw(Dimension::choices, bounce, b.scattering_paths_, b.choices_);
+    samples.draw(Dimension::choices, bounce, b.scattering_paths_, std::span(lanes.choices).first(scattering));
     if (samples_lights) {
       b.light_points_.resize(scattering);
       samples.draw(Dimension::light, bounce, b.scattering_paths_, b.light_points_);
     }
-    if (samples_bsdf) {
-      b.bsdf_points_.resize(scattering);
-      samples.draw(Dimension::bsdf, bounce, b.scattering_paths_, b.bsdf_points_);
-    }
+    if (samples_bsdf)
+      samples.draw(Dimension::bsdf, bounce, b.scattering_paths_, std::span(lanes.bsdf_point).first(scattering));
     clock.lap(&PathProfile::sampling);
 
-    // The light samples and BSDF directions, one path at a time; what they give, a vector of
+    // The light samples and glossy BSDF directions, one path at a time; the rest, a vector of
     // paths at a time.
     for (size_t k = 0; k < scattering; ++k) {
       if (samples_lights) {
-        const LightSample light =
-            view.lights.sample(b.choices_[k].x, b.light_points_[k], lanes.p[k], b.paths_[b.scattering_paths_[k]].time);
+        const LightSample light = view.lights.sample(lanes.choices[k].x, b.light_points_[k], lanes.p[k],
+                                                     b.paths_[b.scattering_paths_[k]].time);
         lanes.light_wi[k] = light.wi, lanes.light_position[k] = light.position;
         lanes.light_radiance[k] = light.radiance, lanes.light_pdf[k] = light.pdf;
         lanes.light_delta[k] = light.delta ? -1 : 0, lanes.light_infinite[k] = light.infinite ? -1 : 0;
@@ -261,11 +262,8 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       if (samples_bsdf && glossy) {
         const SurfaceBsdf bsdf{lanes.albedo[k], lanes.metallic[k], lanes.alpha[k], lanes.f0[k], lanes.f90[k]};
         const glm::vec3 wo = Frame(lanes.shading_normal[k]).to_local(lanes.wo[k]);
-        lanes.local_direction[k] = sample_bsdf(bsdf, lanes.specular_probability[k], wo, b.bsdf_points_[k]);
-      } else if (samples_bsdf) {
-        lanes.local_direction[k] = cosine_hemisphere(b.bsdf_points_[k]);
+        lanes.local_direction[k] = sample_bsdf(bsdf, lanes.specular_probability[k], wo, lanes.bsdf_point[k]);
       }
-      lanes.choices[k] = b.choices_[k];
     }
     scatter({glossy, samples_lights, settings.strategy == LightStrategy::mis && !last, samples_bsdf,
              settings.roulette_segments > 0 && segments >= settings.roulette_segments},
@@ -278,8 +276,10 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       const uint32_t id = b.scattering_paths_[k];
       auto& path = b.paths_[id];
       if (samples_lights && lanes.casts_shadow[k]) {
-        b.shadow_rays_[shadowed] = {lanes.shadow_origin[k], lanes.shadow_direction[k], lanes.shadow_t_max[k], path.time};
-        b.shadowed_[shadowed++] = {id, lanes.contribution[k]};
+        Ray& ray = b.shadow_rays_[shadowed];
+        ray.origin = lanes.shadow_origin[k], ray.direction = lanes.shadow_direction[k];
+        ray.t_max = lanes.shadow_t_max[k], ray.time = path.time, ray.from_camera = false;
+        b.shadowed_[shadowed].path = id, b.shadowed_[shadowed++].contribution = lanes.contribution[k];
       }
       if (!samples_bsdf || !lanes.goes_on[k]) continue;
       path.throughput = lanes.next_throughput[k];

@@ -72,6 +72,29 @@ HWY_INLINE V3 to_world(D d, const V3& n, const V3& v) {
   return (v.x * s + v.y * t) + v.z * n;
 }
 
+// cosine_hemisphere (warps.h), with sin_cos_quarter's polynomials; both branches of the
+// concentric map computed and the one that holds kept.
+HWY_INLINE V3 cosine_hemisphere(D d, V ux, V uy) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f);
+  const V a = hn::Sub(hn::Mul(two, ux), one), b = hn::Sub(hn::Mul(two, uy), one);
+  const M a_major = hn::Gt(hn::Abs(a), hn::Abs(b));
+  const V x = hn::Mul(hn::Set(d, std::numbers::pi_v<float> / 4), hn::IfThenElse(a_major, hn::Div(b, a), hn::Div(a, b)));
+  const V z = hn::Mul(x, x);
+  const V sin_poly = hn::Sub(hn::Mul(hn::Add(hn::Mul(hn::Set(d, -1.9515295891e-4f), z), hn::Set(d, 8.3321608736e-3f)), z),
+                             hn::Set(d, 1.6666654611e-1f));
+  const V sin = hn::Add(x, hn::Mul(hn::Mul(x, z), sin_poly));
+  const V cos_poly = hn::Add(
+      hn::Mul(hn::Sub(hn::Mul(hn::Set(d, 2.443315711809948e-5f), z), hn::Set(d, 1.388731625493765e-3f)), z),
+      hn::Set(d, 4.166664568298827e-2f));
+  const V cos = hn::Add(hn::Sub(one, hn::Mul(hn::Set(d, 0.5f), z)), hn::Mul(hn::Mul(z, z), cos_poly));
+  const V radius = hn::IfThenElse(a_major, a, b);
+  const M centre = hn::And(hn::Eq(a, zero), hn::Eq(b, zero));
+  const V dx = hn::IfThenElse(centre, zero, hn::Mul(radius, hn::IfThenElse(a_major, cos, sin)));
+  const V dy = hn::IfThenElse(centre, zero, hn::Mul(radius, hn::IfThenElse(a_major, sin, cos)));
+  const V w = hn::Sub(hn::Sub(one, hn::Mul(dx, dx)), hn::Mul(dy, dy));
+  return {dx, dy, hn::Sqrt(hn::IfThenElse(hn::Lt(zero, w), w, zero))};
+}
+
 // std::max({a, b, c}) and std::min / std::max of two, as the standard library defines them.
 HWY_INLINE V largest(V a, V b, V c) {
   const V ab = hn::IfThenElse(hn::Lt(a, b), b, a);
@@ -171,7 +194,15 @@ void ScatterKernel(const ScatterSettings& settings, ScatterLanes& l, size_t n) {
     }
     if (!settings.samples_bsdf) continue;
 
-    const V3 wi = to_world(d, ns, load3(d, &l.local_direction[k]));
+    V3 local;
+    if (settings.glossy) {
+      local = load3(d, &l.local_direction[k]);
+    } else {
+      V ux, uy;
+      hn::LoadInterleaved2(d, &l.bsdf_point[k].x, ux, uy);
+      local = cosine_hemisphere(d, ux, uy);
+    }
+    const V3 wi = to_world(d, ns, local);
     const V cos_surface = dot(ns, wi);
     M goes_on = hn::And(hn::Not(hn::Le(dot(wi, facing), zero)), hn::Not(hn::Le(cos_surface, zero)));
     V3 next_throughput;
@@ -227,7 +258,7 @@ void ScatterLanes::resize(size_t n) {
   for (auto* v : {&magnitude, &metallic, &alpha, &f90, &specular_probability, &light_pdf, &shadow_t_max,
                   &next_bsdf_pdf})
     v->resize(padded);
-  choices.resize(padded);
+  bsdf_point.resize(padded), choices.resize(padded);
   for (auto* v : {&light_delta, &light_infinite, &casts_shadow, &goes_on}) v->resize(padded);
 }
 

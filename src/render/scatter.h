@@ -31,11 +31,12 @@ struct ScatterLanes {
   std::vector<glm::vec3> light_wi, light_position, light_radiance;
   std::vector<float> light_pdf;
   std::vector<int32_t> light_delta, light_infinite;
-  // Its BSDF direction about +z in the shading frame (bsdf.h's sample_bsdf of the bsdf
-  // dimension's point; cosine_hemisphere of it where every surface is Lambertian), and the
-  // choices point, whose y decides roulette.
+  // Its points of the bsdf and choices dimensions (choices.y decides roulette), and, when
+  // glossy, its BSDF direction about +z in the shading frame (bsdf.h's sample_bsdf of the
+  // bsdf point); where every surface is Lambertian the kernel maps the point itself
+  // (warps.h's cosine_hemisphere).
+  std::vector<Point2> bsdf_point, choices;
   std::vector<glm::vec3> local_direction;
-  std::vector<Point2> choices;
 
   // What becomes of it: a shadow ray and what it adds if unblocked (cast[k] != 0), ...
   std::vector<glm::vec3> shadow_origin, shadow_direction, contribution;

@@ -10,14 +10,34 @@
 
 namespace pmj {
 
+// sin x and cos x for |x| <= pi/4, by Cephes' minimax polynomials of sinf and cosf (within
+// 2 ulp of libm's there): a few products and sums that SIMD lanes (render/scatter.cpp) repeat
+// operation for operation, where libm's sincosf is a call per sample.
+struct SinCos {
+  float sin, cos;
+};
+inline SinCos sin_cos_quarter(float x) {
+  const float z = x * x;
+  const float s = x + x * z * ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f);
+  const float c = (1.0f - 0.5f * z) + z * z * ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z +
+                                               4.166664568298827e-2f);
+  return {s, c};
+}
+
 // Shirley-Chiu concentric map onto the unit disk: area-preserving and continuous, so
-// strata of the square stay compact on the disk.
+// strata of the square stay compact on the disk. The angle is pi/4 (b / a) from the x axis
+// where |a| > |b|, else pi/2 - pi/4 (a / b), whose cosine and sine are the sine and cosine of
+// pi/4 (a / b).
 inline glm::vec2 concentric_disk(Point2 u) {
-  float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
+  const float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
   if (a == 0 && b == 0) return {0, 0};
   constexpr float quarter_pi = std::numbers::pi_v<float> / 4;
-  if (std::abs(a) > std::abs(b)) return a * glm::vec2(std::cos(quarter_pi * b / a), std::sin(quarter_pi * b / a));
-  return b * glm::vec2(std::cos(2 * quarter_pi - quarter_pi * a / b), std::sin(2 * quarter_pi - quarter_pi * a / b));
+  if (std::abs(a) > std::abs(b)) {
+    const SinCos angle = sin_cos_quarter(quarter_pi * (b / a));
+    return {a * angle.cos, a * angle.sin};
+  }
+  const SinCos angle = sin_cos_quarter(quarter_pi * (a / b));
+  return {b * angle.sin, b * angle.cos};
 }
 
 // Cosine-weighted direction about +z (Malley: the disk lifted to the hemisphere);

@@ -20,7 +20,8 @@ add_executable(pmjtrace_unit_tests
   test_sequences.cpp
   test_spherical_triangle.cpp
   test_stratification.cpp
-  test_textures.cpp)
+  test_textures.cpp
+  test_warps.cpp)
 target_include_directories(pmjtrace_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(pmjtrace_unit_tests PRIVATE pmjtrace_analysis GTest::gtest_main)
 target_compile_definitions(pmjtrace_unit_tests PRIVATE PMJTRACE_REFERENCES_DIR="${PROJECT_SOURCE_DIR}/tests/references")

@@ -1,7 +1,7 @@
 // The vectorised scatter kernel gives, on every instruction set this CPU runs, exactly what
 // the scalar formulas it stands for give: the light sample's contribution and shadow ray
 // (path_vertex.h's shadow_ray, or one without end toward a light at infinity), the direction
-// in the shading frame (warps.h), the Lambertian or the metallic-roughness BRDF's value,
+// in the shading frame (warps.h; the Lambertian one mapped from its point in the kernel), the Lambertian or the metallic-roughness BRDF's value,
 // density and weight (bsdf.h), roulette and the offset origin.
 #include <gtest/gtest.h>
 
@@ -66,7 +66,7 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
     }
   }
   if (!s.samples_bsdf) return e;
-  glm::vec3 wi = Frame(ns).to_world(l.local_direction[k]);
+  glm::vec3 wi = Frame(ns).to_world(s.glossy ? l.local_direction[k] : cosine_hemisphere(l.bsdf_point[k]));
   float cos_surface = glm::dot(ns, wi);
   if (glm::dot(wi, vertex.facing) <= 0 || cos_surface <= 0) return e;
   glm::vec3 throughput = l.throughput[k] * l.albedo[k];
@@ -120,8 +120,11 @@ ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
     l.metallic[k] = bsdf.metallic, l.alpha[k] = bsdf.alpha, l.f0[k] = bsdf.f0, l.f90[k] = bsdf.f90;
     const glm::vec3 wo_local = Frame(l.shading_normal[k]).to_local(l.wo[k]);
     l.specular_probability[k] = specular_probability(bsdf, wo_local.z);
-    l.local_direction[k] = wo_local.z > 0 ? sample_bsdf(bsdf, l.specular_probability[k], wo_local, {uniform(rng), uniform(rng)})
-                                          : cosine_hemisphere({uniform(rng), uniform(rng)});
+    // The concentric map's centre, axes and diagonals among the points.
+    constexpr Point2 edge_points[] = {{0.5f, 0.5f}, {0.5f, 0.9f}, {0.1f, 0.5f}, {0.25f, 0.25f}, {0.8f, 0.2f}, {0.0f, 0.0f}};
+    l.bsdf_point[k] = rng.below(8) == 0 ? edge_points[rng.below(std::size(edge_points))] : Point2{uniform(rng), uniform(rng)};
+    l.local_direction[k] = wo_local.z > 0 ? sample_bsdf(bsdf, l.specular_probability[k], wo_local, l.bsdf_point[k])
+                                          : cosine_hemisphere(l.bsdf_point[k]);
     l.choices[k] = {uniform(rng), uniform(rng)};
   }
   return l;
