@@ -179,7 +179,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     // Emission where the paths arrive, and the vertices they scatter at.
     ScatterLanes& lanes = b.scattering_;
     b.scattering_paths_.resize(b.active_.size());
-    lanes.resize(b.active_.size());
+    lanes.make_room(b.active_.size());
     size_t scattering = 0;
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const Hit& hit = b.hits_[k];

@@ -249,8 +249,9 @@ HWY_EXPORT(ScatterKernel);
 // them.
 constexpr size_t padding = 64 / sizeof(float);
 
-void ScatterLanes::resize(size_t n) {
+void ScatterLanes::make_room(size_t n) {
   const size_t padded = (n + padding - 1) / padding * padding;
+  if (p.size() >= padded) return;
   for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &wo, &f0, &light_wi, &light_position,
                   &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,
                   &next_direction, &next_throughput})

@@ -17,7 +17,7 @@
 namespace pmj {
 
 // One entry per scattering vertex, field by field: the arrays the kernel reads a vector at a
-// time. The caller sizes every array to the vertex count.
+// time. The caller makes room for the vertex count; the kernel reads the first n.
 struct ScatterLanes {
   // The vertex; albedo is the base colour.
   std::vector<glm::vec3> p, ng, facing, shading_normal, albedo, throughput;
@@ -47,7 +47,9 @@ struct ScatterLanes {
   std::vector<float> next_bsdf_pdf;
   std::vector<int32_t> goes_on;
 
-  void resize(size_t n);
+  // Every array holds n entries at least, and a whole vector past them. They never shrink,
+  // so that a batch after a smaller one does not zero them again.
+  void make_room(size_t n);
 };
 
 struct ScatterSettings {

@@ -93,7 +93,7 @@ Expected scalar_scatter(const ScatterSettings& s, const ScatterLanes& l, size_t 
 // roulette keeps and that it ends.
 ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
   ScatterLanes l;
-  l.resize(n);
+  l.make_room(n);
   for (size_t k = 0; k < n; ++k) {
     const float scale = std::pow(10.0f, float(rng.below(7)) - 3.0f);
     l.p[k] = in_cube(rng, scale);
