@@ -164,7 +164,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     b.rays_.resize(b.active_.size());
     b.hits_.resize(b.active_.size());
     // Field by field: a Ray made whole and copied in is written in pieces and read back in
-    // wider loads, which stall on the pieces (a twentieth of the render's time).
+    // wider loads, which wait for the pieces (7% of anchor cornell's render time).
     for (size_t k = 0; k < b.active_.size(); ++k) {
       const auto& path = b.paths_[b.active_[k]];
       Ray& ray = b.rays_[k];

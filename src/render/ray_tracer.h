@@ -87,9 +87,10 @@ class RayTracer {
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Lanes per packet: 16 with AVX-512, 8 with AVX2, 4 otherwise (Embree's native widths).
   int packet_width() const { return packet_width_; }
-  // The faces of static mesh `mesh`, computed once: a path's every vertex needs its face, and
-  // a cross product, a square root and a division per hit are a tenth of a render's time.
-  // Empty for a moving mesh, whose faces change with time.
+  // The faces of static mesh `mesh`, computed once: every vertex of a path needs its face,
+  // and computing it at each hit (a cross product, a square root, a division) made the
+  // vertex a tenth of a render's time on anchor cornell, a fortieth with it stored. Empty
+  // for a moving mesh, whose faces change with time.
   std::span<const Face> faces(uint32_t mesh) const { return faces_[mesh]; }
 
  private:
