@@ -29,7 +29,9 @@ add_compile_options(-fno-semantic-interposition)
 #   PMJTRACE_FUZZ      the same with libFuzzer's coverage, clang only, for the scene loader's
 #                      fuzz target (build/fuzz, from scripts/fuzz.sh: CTest label fuzz)
 # Any undefined behaviour stops the program (no recovery), like a memory error. -O1 keeps the
-# stacks readable and the tests fast enough; it comes after the build type's -O.
+# stacks readable and the tests fast enough; it comes after the build type's -O. -g1 (line
+# tables: the reports' file, line and function) after its -g: full debug information made
+# the instrumented builds a fifth slower to compile, for variables no report prints.
 option(PMJTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMJTRACE_FUZZ "Build the scene loader's libFuzzer target (clang; with ASan and UBSan)" OFF)
 # The Python module (src/python/), not in the instrumented trees: a sanitized module would
@@ -41,7 +43,7 @@ endif()
 if(PMJTRACE_SANITIZE OR PMJTRACE_FUZZ)
   set(PMJTRACE_PYTHON OFF)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-                      -O1 -g)
+                      -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(PMJTRACE_FUZZ)

@@ -58,8 +58,8 @@ import time
 from pathlib import Path
 
 from compare_scenes import time_to_error
-from script_support import (REPOSITORY, Failure, add_pmjtrace_argument, in_repository, int_at_least,
-                            name_list)
+from script_support import (REPOSITORY, Failure, add_pmjtrace_argument, cpu_description, in_repository,
+                            int_at_least, name_list)
 
 # Mitsuba's ldsampler takes only powers of 4, and multijitter rounds most other counts up:
 # every spp is a power of 4. The defaults bracket RMSE 0.01 for both renderers.
@@ -214,12 +214,6 @@ def make_setup(args):
 
 
 # --- the machine ---
-
-def cpu_model():
-    lines = subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
-    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("Model name")),
-                "unknown")
-
 
 def load_text():
     return " ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -463,7 +457,7 @@ def print_summary(summary, args):
 
 
 def print_header(setup, args, load_before):
-    print(f"\nCPU: {cpu_model()}, {os.cpu_count()} CPUs. Load average (1, 5, 15 min) before the run: "
+    print(f"\nCPU: {cpu_description()}, {os.cpu_count()} CPUs. Load average (1, 5, 15 min) before the run: "
           f"{load_before}; after: {load_text()}. Waited {setup.waited:.0f} s for other work.")
     print(f"pmjtrace: a copy of {args.pmjtrace} ({setup.pmjtrace_described}), "
           f"extra arguments: {' '.join(args.pmjtrace_args) or 'none'}. "

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from script_support import add_pmjtrace_argument, int_at_least, pmjtrace_module
+from script_support import add_pmjtrace_argument, cpu_description, int_at_least, pmjtrace_module
 
 pmjtrace = pmjtrace_module()
 
@@ -55,8 +55,7 @@ def main():
     add_pmjtrace_argument(parser)
     args = parser.parse_args()
     sequences = args.sequences.split(",")
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
-    print(f"CPU: {cpu}; load average before: {os.getloadavg()[0]:.2f}")
+    print(f"CPU: {cpu_description()}; load average before: {os.getloadavg()[0]:.2f}")
     rng = np.random.default_rng(1)
     indices = rng.integers(0, 1 << 16, size=1 << 20)
     rates = bench_rates(args.pmjtrace, sequences)

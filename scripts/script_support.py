@@ -28,6 +28,26 @@ class Failure(Exception):
     """An error to report as one line, without a traceback."""
 
 
+# --- the machine ---
+
+def cpu_description():
+    """The CPU as speed figures name it: /proc/cpuinfo's model name, family and model (virtual
+    machines often give the name alone, "AMD EPYC", for CPUs generations apart) and the widest
+    vector instructions it has."""
+    fields = {}
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                fields.setdefault(key.strip(), value.strip())
+    except OSError:
+        return "unknown"
+    flags = set(fields.get("flags", "").split())
+    vectors = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "no AVX2"
+    return (f"{fields.get('model name', 'unknown')} (family {fields.get('cpu family', '?')}, "
+            f"model {fields.get('model', '?')}, {vectors})")
+
+
 # --- running pmjtrace ---
 
 def _run(binary, args, cwd, exits):
