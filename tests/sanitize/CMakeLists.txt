@@ -4,7 +4,8 @@
 # command line. The python statistical tests (reference, findings, screen_space, adaptive) are
 # left out: they take ~7 minutes uninstrumented, the instrumented renderer is ~10x slower, and
 # they run the renderer code that the end_to_end renders and the statistical GoogleTests
-# already run under the sanitizers. On 2 cores the build takes ~8 minutes and the run ~7.
+# already run under the sanitizers. On 2 cores (an AMD EPYC Zen 5) the build takes ~6
+# minutes and the run ~6.
 #
 # The tree is built with this tree's compiler, so that both trees compile the same code.
 #
