@@ -86,7 +86,8 @@ std::vector<PathVertex> first_hits(const SceneView& view, const std::vector<Ray>
   std::vector<PathVertex> vertices;
   for (size_t k = 0; k < rays.size(); ++k)
     if (hits[k].found())
-      vertices.push_back(path_vertex(view.scene.meshes[hits[k].mesh], view.tracer.faces(hits[k].mesh), hits[k], rays[k].direction, 0.0f));
+      vertices.push_back(
+          path_vertex(view.scene.meshes[hits[k].mesh], view.tracer.faces(hits[k].mesh), hits[k], rays[k].direction, 0.0f));
   return vertices;
 }
 

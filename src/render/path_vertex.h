@@ -28,8 +28,8 @@ inline PathVertex path_vertex(const Mesh& mesh, std::span<const Face> faces, con
   const glm::vec3 p0 = mesh.vertex(tri.x, time), p1 = mesh.vertex(tri.y, time), p2 = mesh.vertex(tri.z, time);
   const Face face = faces.empty() ? face_of(p0, p1, p2) : faces[hit.triangle];
   const float cos_out = -glm::dot(face.normal, direction);
-  return {tri, (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2, face.normal, cos_out > 0 ? face.normal : -face.normal,
-          cos_out, face.magnitude};
+  const glm::vec3 p = (1 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2;
+  return {tri, p, face.normal, cos_out > 0 ? face.normal : -face.normal, cos_out, face.magnitude};
 }
 
 // The origin of a ray leaving the vertex in direction wi.

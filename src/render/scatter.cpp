@@ -80,8 +80,9 @@ HWY_INLINE V3 cosine_hemisphere(D d, V ux, V uy) {
   const M a_major = hn::Gt(hn::Abs(a), hn::Abs(b));
   const V x = hn::Mul(hn::Set(d, std::numbers::pi_v<float> / 4), hn::IfThenElse(a_major, hn::Div(b, a), hn::Div(a, b)));
   const V z = hn::Mul(x, x);
-  const V sin_poly = hn::Sub(hn::Mul(hn::Add(hn::Mul(hn::Set(d, -1.9515295891e-4f), z), hn::Set(d, 8.3321608736e-3f)), z),
-                             hn::Set(d, 1.6666654611e-1f));
+  const V sin_poly =
+      hn::Sub(hn::Mul(hn::Add(hn::Mul(hn::Set(d, -1.9515295891e-4f), z), hn::Set(d, 8.3321608736e-3f)), z),
+              hn::Set(d, 1.6666654611e-1f));
   const V sin = hn::Add(x, hn::Mul(hn::Mul(x, z), sin_poly));
   const V cos_poly = hn::Add(
       hn::Mul(hn::Sub(hn::Mul(hn::Set(d, 2.443315711809948e-5f), z), hn::Set(d, 1.388731625493765e-3f)), z),

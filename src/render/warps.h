@@ -11,8 +11,9 @@
 namespace pmj {
 
 // sin x and cos x for |x| <= pi/4, by Cephes' minimax polynomials of sinf and cosf (within
-// 2 ulp of libm's there): a few products and sums that SIMD lanes (render/scatter.cpp) repeat
-// operation for operation, where libm's sincosf is a call per sample.
+// 2 ulp of the exact values there: tests/unit/test_warps.cpp): a few products and sums that
+// SIMD lanes (render/scatter.cpp) repeat operation for operation, where libm's sincosf is a
+// call per sample.
 struct SinCos {
   float sin, cos;
 };
