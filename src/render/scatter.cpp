@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "render/ray_tracer.h"
+#include "render/warps.h"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/scatter.cpp"
@@ -80,14 +81,12 @@ HWY_INLINE V3 cosine_hemisphere(D d, V ux, V uy) {
   const M a_major = hn::Gt(hn::Abs(a), hn::Abs(b));
   const V x = hn::Mul(hn::Set(d, std::numbers::pi_v<float> / 4), hn::IfThenElse(a_major, hn::Div(b, a), hn::Div(a, b)));
   const V z = hn::Mul(x, x);
-  const V sin_poly =
-      hn::Sub(hn::Mul(hn::Add(hn::Mul(hn::Set(d, -1.9515295891e-4f), z), hn::Set(d, 8.3321608736e-3f)), z),
-              hn::Set(d, 1.6666654611e-1f));
-  const V sin = hn::Add(x, hn::Mul(hn::Mul(x, z), sin_poly));
-  const V cos_poly = hn::Add(
-      hn::Mul(hn::Sub(hn::Mul(hn::Set(d, 2.443315711809948e-5f), z), hn::Set(d, 1.388731625493765e-3f)), z),
-      hn::Set(d, 4.166664568298827e-2f));
-  const V cos = hn::Add(hn::Sub(one, hn::Mul(hn::Set(d, 0.5f), z)), hn::Mul(hn::Mul(z, z), cos_poly));
+  auto polynomial = [&](const float (&c)[3]) {
+    return hn::Add(hn::Mul(hn::Add(hn::Mul(hn::Set(d, c[0]), z), hn::Set(d, c[1])), z), hn::Set(d, c[2]));
+  };
+  const V sin = hn::Add(x, hn::Mul(hn::Mul(x, z), polynomial(sin_coefficients)));
+  const V cos =
+      hn::Add(hn::Sub(one, hn::Mul(hn::Set(d, 0.5f), z)), hn::Mul(hn::Mul(z, z), polynomial(cos_coefficients)));
   const V radius = hn::IfThenElse(a_major, a, b);
   const M centre = hn::And(hn::Eq(a, zero), hn::Eq(b, zero));
   const V dx = hn::IfThenElse(centre, zero, hn::Mul(radius, hn::IfThenElse(a_major, cos, sin)));

@@ -14,14 +14,19 @@ namespace pmj {
 // 2 ulp of the exact values there: tests/unit/test_warps.cpp): a few products and sums that
 // SIMD lanes (render/scatter.cpp) repeat operation for operation, where libm's sincosf is a
 // call per sample.
+// Their coefficients, highest power first: sin x = x + x z P(z), cos x = (1 - z/2) + z^2 Q(z)
+// for z = x^2.
+inline constexpr float sin_coefficients[] = {-1.9515295891e-4f, 8.3321608736e-3f, -1.6666654611e-1f};
+inline constexpr float cos_coefficients[] = {2.443315711809948e-5f, -1.388731625493765e-3f, 4.166664568298827e-2f};
 struct SinCos {
   float sin, cos;
 };
 inline SinCos sin_cos_quarter(float x) {
+  constexpr auto& p = sin_coefficients;
+  constexpr auto& q = cos_coefficients;
   const float z = x * x;
-  const float s = x + x * z * ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f);
-  const float c = (1.0f - 0.5f * z) + z * z * ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z +
-                                               4.166664568298827e-2f);
+  const float s = x + x * z * ((p[0] * z + p[1]) * z + p[2]);
+  const float c = (1.0f - 0.5f * z) + z * z * ((q[0] * z + q[1]) * z + q[2]);
   return {s, c};
 }
 
