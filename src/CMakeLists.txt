@@ -33,6 +33,7 @@ add_library(pmjtrace_render STATIC
   render/gltf_file.cpp
   render/gltf_scene.cpp
   render/image_decoding.cpp
+  render/light_lanes.cpp
   render/lights.cpp
   render/ray_tracer.cpp
   render/renderer.cpp

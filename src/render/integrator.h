@@ -128,7 +128,6 @@ class PathBuffers {
   std::vector<Ray> rays_;
   std::vector<Hit> hits_;
   ScatterLanes scattering_;  // the vertices where paths scatter
-  std::vector<Point2> light_points_;
   std::vector<Ray> shadow_rays_;
   std::vector<uint8_t> blocked_;
   std::vector<Shadowed> shadowed_;
@@ -225,7 +224,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       b.scattering_paths_[scattering] = b.active_[k];
       lanes.p[scattering] = vertex.p, lanes.ng[scattering] = vertex.ng, lanes.facing[scattering] = vertex.facing;
       lanes.magnitude[scattering] = vertex.magnitude;
-      lanes.shading_normal[scattering] = ns, lanes.albedo[scattering] = albedo;
+      lanes.shading_normal[scattering] = ns, lanes.albedo[scattering] = albedo, lanes.time[scattering] = path.time;
       if (glossy) {
         const glm::vec3 wo = -path.direction;
         lanes.wo[scattering] = wo, lanes.f0[scattering] = bsdf.f0;
@@ -241,30 +240,21 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
 
     const bool samples_bsdf = !(last && samples_lights);
     samples.draw(Dimension::choices, bounce, b.scattering_paths_, std::span(lanes.choices).first(scattering));
-    if (samples_lights) {
-      b.light_points_.resize(scattering);
-      samples.draw(Dimension::light, bounce, b.scattering_paths_, b.light_points_);
-    }
+    if (samples_lights)
+      samples.draw(Dimension::light, bounce, b.scattering_paths_, std::span(lanes.light_point).first(scattering));
     if (samples_bsdf)
       samples.draw(Dimension::bsdf, bounce, b.scattering_paths_, std::span(lanes.bsdf_point).first(scattering));
     clock.lap(&PathProfile::sampling);
 
-    // The light samples and glossy BSDF directions, one path at a time; the rest, a vector of
-    // paths at a time.
-    for (size_t k = 0; k < scattering; ++k) {
-      if (samples_lights) {
-        const LightSample light = view.lights.sample(lanes.choices[k].x, b.light_points_[k], lanes.p[k],
-                                                     b.paths_[b.scattering_paths_[k]].time);
-        lanes.light_wi[k] = light.wi, lanes.light_position[k] = light.position;
-        lanes.light_radiance[k] = light.radiance, lanes.light_pdf[k] = light.pdf;
-        lanes.light_delta[k] = light.delta ? -1 : 0, lanes.light_infinite[k] = light.infinite ? -1 : 0;
-      }
-      if (samples_bsdf && glossy) {
+    // The light samples, most a vector of paths at a time; glossy BSDF directions one path at
+    // a time; the rest a vector of paths at a time.
+    if (samples_lights) view.lights.sample(lanes, scattering);
+    if (samples_bsdf && glossy)
+      for (size_t k = 0; k < scattering; ++k) {
         const SurfaceBsdf bsdf{lanes.albedo[k], lanes.metallic[k], lanes.alpha[k], lanes.f0[k], lanes.f90[k]};
         const glm::vec3 wo = Frame(lanes.shading_normal[k]).to_local(lanes.wo[k]);
         lanes.local_direction[k] = sample_bsdf(bsdf, lanes.specular_probability[k], wo, lanes.bsdf_point[k]);
       }
-    }
     scatter({glossy, samples_lights, settings.strategy == LightStrategy::mis && !last, samples_bsdf,
              settings.roulette_segments > 0 && segments >= settings.roulette_segments},
             lanes, scattering);

@@ -15,13 +15,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-// Solid angles, in steradians, outside which a triangle is sampled by area. Below the lower
-// (a light some 10 degrees across) area sampling is nearly as good and costs less: on
-// anchor cornell, solid angle sampling down to 1e-3 sr cut the RMSE by 4% for 22% more CPU
-// time, down to 0.1 sr by 2% for 8%; on anchor checker by about 30% for 32% and 16%.
-// Above the upper, Arvo's map squeezes the strata near the horizon.
-constexpr double min_spherical_area = 0.1, max_spherical_area = 6.0;
-
 // The unit directions from `from` to the corners of triangle p0, p0 + edge1, p0 + edge2, and
 // the solid angle they span, if the triangle is sampled by solid angle.
 struct Subtended {
@@ -50,9 +43,13 @@ std::optional<Subtended> subtended(const Shape& t, const glm::vec3& from) {
   return s;
 }
 
-// The index of the first entry of the ascending `cdf` above `u`, clamped to the last.
+// The index of the first entry of the ascending `cdf` above `u` (or, u not a number, 0),
+// clamped to the last. Halving without branches: u is random, and std::upper_bound's
+// branches mispredicted half the time (a tenth of the light sample's cost).
 size_t find_interval(const double* begin, const double* end, double u) {
-  return std::min(size_t(std::upper_bound(begin, end, u) - begin), size_t(end - begin) - 1);
+  const double* base = begin;
+  for (size_t n = size_t(end - begin); n > 1; n -= n / 2) base = base[n / 2] <= u ? base + n / 2 : base;
+  return std::min(size_t(base - begin) + (*base <= u), size_t(end - begin) - 1);
 }
 
 // u rescaled over interval k of `cdf` (which starts at `first`): uniform again, below 1.
@@ -154,6 +151,22 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
     for (size_t k = source.first; k < source.end; ++k)
       probability_[k] = float(source_power[s] / total * (power[k] / mesh_total));
   }
+  for (const Source& source : sources_) {
+    const bool mesh = source.kind == Source::Kind::mesh;
+    table_.source_first.push_back(mesh ? int32_t(source.first) : -1);
+    table_.source_end.push_back(mesh ? int32_t(source.end) : -1);
+  }
+  table_.source_cdf = source_cdf_, table_.emitter_cdf = triangle_cdf_;
+  for (const Emitter& e : triangles_) {
+    const Mesh& mesh = scene.meshes[e.mesh];
+    const Material& material = scene.materials[mesh.material];
+    table_.taken.push_back(!mesh.moving() && material.emission_texture.texture < 0 && !material.masked ? -1 : 0);
+    const Shape& s = e.shape;
+    for (const glm::vec3 v : {s.p0, s.edge1, s.edge2, s.normal}) table_.floats.insert(table_.floats.end(), {v.x, v.y, v.z});
+    table_.floats.insert(table_.floats.end(), {s.area, probability_[table_.taken.size() - 1], material.emission.x,
+                                               material.emission.y, material.emission.z});
+    table_.doubles.insert(table_.doubles.end(), {s.centroid.x, s.centroid.y, s.centroid.z, s.radius});
+  }
 }
 
 // The choice between triangles keeps the areas at shutter open: only its probabilities
@@ -188,6 +201,20 @@ LightSample Lights::sample(float choice, Point2 u, const glm::vec3& from, float 
     }
   }
   return {};  // not reached: every case returns
+}
+
+void Lights::sample(ScatterLanes& l, size_t n) const {
+  // The kernel's lanes, then the scalar code's.
+  sample_emitters(table_, l, n);
+  for (size_t k = 0; k < n; ++k) {
+    if (!l.light_scalar[k]) continue;
+    const LightSample light = l.light_emitter[k] >= 0
+                                  ? sample_triangle(size_t(l.light_emitter[k]), l.light_point[k], l.p[k], l.time[k])
+                                  : sample(l.choices[k].x, l.light_point[k], l.p[k], l.time[k]);
+    l.light_wi[k] = light.wi, l.light_position[k] = light.position;
+    l.light_radiance[k] = light.radiance, l.light_pdf[k] = light.pdf;
+    l.light_delta[k] = light.delta ? -1 : 0, l.light_infinite[k] = light.infinite ? -1 : 0;
+  }
 }
 
 LightSample Lights::sample_triangle(size_t k, Point2 u, const glm::vec3& from, float time) const {

@@ -14,16 +14,26 @@
 // environment is sampled by its map (render/environment_light.h).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "render/environment_light.h"
+#include "render/light_lanes.h"
+#include "render/scatter.h"
 #include "render/scene.h"
 #include "samplers/point.h"
 
 namespace pmj {
+
+// Solid angles, in steradians, outside which a triangle is sampled by area. Below the lower
+// (a light some 10 degrees across) area sampling is nearly as good and costs less: on
+// anchor cornell, solid angle sampling down to 1e-3 sr cut the RMSE by 4% for 22% more CPU
+// time, down to 0.1 sr by 2% for 8%; on anchor checker by about 30% for 32% and 16%.
+// Above the upper, Arvo's map squeezes the strata near the horizon.
+inline constexpr double min_spherical_area = 0.1, max_spherical_area = 6.0;
 
 struct LightSample {
   glm::vec3 wi{0.0f};        // unit, from the lit point toward the light
@@ -45,6 +55,10 @@ class Lights {
   // shutter time `time`. (Points by reference: the callers' are in memory already, and a
   // vec3 passed by value makes a round trip through the stack that stalls its loads.)
   LightSample sample(float choice, Point2 u, const glm::vec3& from, float time = 0.0f) const;
+  // The same for lanes[0, n): sample(choices[k].x, light_point[k], p[k], time[k]) into the
+  // light_* fields of each, with the same bits, most in vectors (render/light_lanes.h).
+  // light_point's x, light_emitter and light_scalar are overwritten on the way.
+  void sample(ScatterLanes& lanes, size_t n) const;
   // The area density with which sample() returns `point` on (mesh, triangle) from `from`.
   float pdf_area(uint32_t mesh, uint32_t triangle, const glm::vec3& from, const glm::vec3& point,
                  float time = 0.0f) const;
@@ -91,6 +105,7 @@ class Lights {
   std::vector<float> probability_;     // of each emitter: of its mesh times its share there
   std::vector<std::vector<int>> index_of_;  // [mesh][triangle] -> emitter, or -1
   std::optional<EnvironmentLight> environment_;
+  EmitterTable table_;  // the emitters and choices as the vector kernel reads them
   float environment_probability_ = 0;
 };
 

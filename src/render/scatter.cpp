@@ -256,11 +256,12 @@ void ScatterLanes::make_room(size_t n) {
                   &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,
                   &next_direction, &next_throughput})
     v->resize(padded);
-  for (auto* v : {&magnitude, &metallic, &alpha, &f90, &specular_probability, &light_pdf, &shadow_t_max,
+  for (auto* v : {&magnitude, &metallic, &alpha, &f90, &specular_probability, &light_pdf, &time, &shadow_t_max,
                   &next_bsdf_pdf})
     v->resize(padded);
-  bsdf_point.resize(padded), choices.resize(padded);
-  for (auto* v : {&light_delta, &light_infinite, &casts_shadow, &goes_on}) v->resize(padded);
+  bsdf_point.resize(padded), choices.resize(padded), light_point.resize(padded);
+  for (auto* v : {&light_delta, &light_infinite, &light_emitter, &light_scalar, &casts_shadow, &goes_on})
+    v->resize(padded);
 }
 
 void scatter(const ScatterSettings& settings, ScatterLanes& lanes, size_t n) {

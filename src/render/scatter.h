@@ -31,6 +31,11 @@ struct ScatterLanes {
   std::vector<glm::vec3> light_wi, light_position, light_radiance;
   std::vector<float> light_pdf;
   std::vector<int32_t> light_delta, light_infinite;
+  // What Lights::sample(lanes, n) reads to make it: the vertex's shutter time and light
+  // point, and its own working entries (render/light_lanes.h).
+  std::vector<float> time;
+  std::vector<Point2> light_point;
+  std::vector<int32_t> light_emitter, light_scalar;
   // Its points of the bsdf and choices dimensions (choices.y decides roulette), and, when
   // glossy, its BSDF direction about +z in the shading frame (bsdf.h's sample_bsdf of the
   // bsdf point); where every surface is Lambertian the kernel maps the point itself

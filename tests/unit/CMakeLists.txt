@@ -8,6 +8,7 @@ add_executable(pmjtrace_unit_tests
   test_exact_sum.cpp
   test_hit_filters.cpp
   test_image_comparison.cpp
+  test_light_lanes.cpp
   test_metadata.cpp
   test_pairing.cpp
   test_ray_batches.cpp
