@@ -32,6 +32,7 @@ add_library(pmjtrace_render STATIC
   render/environment_light.cpp
   render/gltf_file.cpp
   render/gltf_scene.cpp
+  render/hit_lanes.cpp
   render/image_decoding.cpp
   render/light_lanes.cpp
   render/lights.cpp

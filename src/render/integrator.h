@@ -25,6 +25,7 @@
 #include <glm/glm.hpp>
 
 #include "render/bsdf.h"
+#include "render/hit_lanes.h"
 #include "render/lights.h"
 #include "render/path_vertex.h"
 #include "render/ray_tracer.h"
@@ -127,6 +128,7 @@ class PathBuffers {
   std::vector<uint32_t> active_, hit_paths_, scattering_paths_, next_;
   std::vector<Ray> rays_;
   std::vector<Hit> hits_;
+  HitLanes hit_lanes_;  // the vertices where the rays arrive
   ScatterLanes scattering_;  // the vertices where paths scatter
   std::vector<Ray> shadow_rays_;
   std::vector<uint8_t> blocked_;
@@ -175,7 +177,10 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
     clock.lap(&PathProfile::embree);
     if (b.profile) b.profile->closest_rays += b.rays_.size();
 
-    // Emission where the paths arrive, and the vertices they scatter at.
+    // Emission where the paths arrive, and the vertices they scatter at: most computed in
+    // vectors, the rest a path at a time.
+    hit_vertices(view.tracer.surfaces(), b.hits_, b.rays_, b.hit_lanes_);
+    const HitLanes& at = b.hit_lanes_;
     ScatterLanes& lanes = b.scattering_;
     b.scattering_paths_.resize(b.active_.size());
     lanes.make_room(b.active_.size());
@@ -195,7 +200,10 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       }
       const Mesh& mesh = view.scene.meshes[hit.mesh];
       const Material& material = view.scene.materials[mesh.material];
-      const PathVertex vertex = path_vertex(mesh, view.tracer.faces(hit.mesh), hit, path.direction, path.time);
+      const bool in_lanes = !at.scalar[k];
+      const PathVertex vertex =
+          in_lanes ? PathVertex{mesh.triangles[hit.triangle], at.p[k], at.ng[k], at.facing[k], at.cos_out[k], at.magnitude[k]}
+                   : path_vertex(mesh, view.tracer.faces(hit.mesh), hit, path.direction, path.time);
       const glm::uvec3 tri = vertex.triangle;
       if (material.emissive() && vertex.cos_out > 0) {
         float weight = 1.0f;
@@ -209,7 +217,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
                          surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
       }
       if (segments >= settings.max_segments) continue;
-      const glm::vec3 albedo = base_colour(view.scene, mesh, tri, hit.u, hit.v);
+      const glm::vec3 albedo = in_lanes ? at.albedo[k] : base_colour(view.scene, mesh, tri, hit.u, hit.v);
       SurfaceBsdf bsdf{albedo};
       if (glossy) {
         const glm::vec3 texel =
@@ -219,8 +227,9 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       }
       if (!reflects(bsdf)) continue;
       // The shading frame faces the incoming ray, as the vertex's facing normal does.
-      const glm::vec3 ns =
-          shading_normal(view.scene, mesh, material, tri, hit.u, hit.v, path.time, vertex.ng, vertex.facing);
+      const glm::vec3 ns = in_lanes ? at.shading_normal[k]
+                                    : shading_normal(view.scene, mesh, material, tri, hit.u, hit.v, path.time,
+                                                     vertex.ng, vertex.facing);
       b.scattering_paths_[scattering] = b.active_[k];
       lanes.p[scattering] = vertex.p, lanes.ng[scattering] = vertex.ng, lanes.facing[scattering] = vertex.facing;
       lanes.magnitude[scattering] = vertex.magnitude;

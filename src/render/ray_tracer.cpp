@@ -1,5 +1,7 @@
 #include "render/ray_tracer.h"
 
+#include "render/hit_lanes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -99,7 +101,7 @@ std::optional<Intersection> parse_intersection(std::string_view name) {
   return std::nullopt;
 }
 
-RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
+RayTracer::RayTracer(const Scene& scene, Intersection intersection) : surfaces_(std::make_unique<SurfaceTable>(scene)) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) embree_failed(nullptr, "creating a device");
   if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) packet_width_ = 16;
@@ -111,11 +113,7 @@ RayTracer::RayTracer(const Scene& scene, Intersection intersection) {
   faces_.resize(scene.meshes.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
-    if (!mesh.moving()) {
-      faces_[m].reserve(mesh.triangles.size());
-      for (const glm::uvec3 t : mesh.triangles)
-        faces_[m].push_back(face_of(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]));
-    }
+    if (!mesh.moving()) faces_[m] = std::span(surfaces_->faces).subspan(surfaces_->triangle_base[m], mesh.triangles.size());
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // A moving mesh gives Embree one vertex buffer per time step.
     const auto& steps = mesh.moving() ? mesh.steps : std::vector<std::vector<glm::vec3>>{mesh.positions};

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -66,6 +67,8 @@ inline Face face_of(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
   return {face_normal(p0, p1, p2), vertex_magnitude(p0, p1, p2)};
 }
 
+struct SurfaceTable;
+
 // Traces the scene as it stands when constructed, and reads it while tracing (the
 // materials of meshes with cut-outs or single-sided faces): the scene must outlive it.
 // Single rays are not camera rays.
@@ -92,6 +95,8 @@ class RayTracer {
   // vertex a tenth of a render's time on anchor cornell, a fortieth with it stored. Empty
   // for a moving mesh, whose faces change with time.
   std::span<const Face> faces(uint32_t mesh) const { return faces_[mesh]; }
+  // The meshes as flat tables, for the hits computed in vectors (render/hit_lanes.h).
+  const SurfaceTable& surfaces() const { return *surfaces_; }
 
  private:
   template <int N>
@@ -102,7 +107,8 @@ class RayTracer {
   RTCDevice device_;
   RTCScene scene_;
   std::vector<SurfaceOf> filtered_;  // the meshes whose hits Embree asks about
-  std::vector<std::vector<Face>> faces_;
+  std::unique_ptr<const SurfaceTable> surfaces_;
+  std::vector<std::span<const Face>> faces_;  // into surfaces_
   int packet_width_ = 4;
 };
 

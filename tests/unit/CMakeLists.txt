@@ -7,6 +7,7 @@ add_executable(pmjtrace_unit_tests
   test_classes.cpp
   test_exact_sum.cpp
   test_hit_filters.cpp
+  test_hit_lanes.cpp
   test_image_comparison.cpp
   test_light_lanes.cpp
   test_metadata.cpp
