@@ -44,97 +44,138 @@ HWY_INLINE hn::Mask<DD> as_double_mask(DD dd, DI di, hn::Mask<DI> m) {
   return hn::Gt(hn::PromoteTo(dd, hn::IfThenElseZero(m, hn::Set(di, 1))), hn::Zero(dd));
 }
 
+// A column of a table, read at a vector of rows: held in a vector and permuted where the
+// table has no more rows than the vector has lanes (a scene's few lights: one instruction
+// where a gather loads every lane), else gathered. Row r is data[r * stride].
+template <class D>
+class Column {
+ public:
+  using T = hn::TFromD<D>;
+  Column(D d, const T* data, int32_t stride, size_t rows) : data_(data), stride_(stride), held_(rows <= hn::Lanes(d)) {
+    HWY_ALIGN T entries[hn::MaxLanes(d)] = {};
+    if (held_)
+      for (size_t r = 0; r < rows; ++r) entries[r] = data[r * size_t(stride)];
+    vector_ = hn::Load(d, entries);
+  }
+  hn::Vec<D> operator()(D d, hn::Vec<DI> row) const {
+    if constexpr (sizeof(T) == 8) {
+      const DI64 di64;
+      if (held_) return hn::TableLookupLanes(vector_, hn::IndicesFromVec(d, hn::PromoteTo(di64, row)));
+      return hn::GatherIndex(d, data_, hn::PromoteTo(di64, hn::Mul(row, hn::Set(DI(), stride_))));
+    } else {
+      const hn::RebindToSigned<D> ds;
+      const auto index = hn::BitCast(ds, row);
+      if (held_) return hn::TableLookupLanes(vector_, hn::IndicesFromVec(d, index));
+      return hn::GatherIndex(d, data_, hn::Mul(index, hn::Set(ds, stride_)));
+    }
+  }
+
+ private:
+  const T* data_;
+  int32_t stride_;
+  bool held_;
+  hn::Vec<D> vector_;
+};
+
 void SampleEmitters(const EmitterTable& table, ScatterLanes& l, size_t n) {
   const DD dd;
   const DF df;
   const DI di;
-  const DI64 di64;
   const size_t lanes = hn::Lanes(dd);
-  static_assert(EmitterTable::double_fields == 4, "the doubles' index is the emitter's times 4, a shift");
-  const float* floats = table.floats.data();
-  const double* doubles = table.doubles.data();
+  const size_t emitters = table.taken.size(), sources = table.source_cdf.size();
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const auto none = hn::Set(di, -1);
+  const Column<DD> source_cdf(dd, table.source_cdf.data(), 1, sources), emitter_cdf(dd, table.emitter_cdf.data(), 1, emitters);
+  const Column<DI> source_first(di, table.source_first.data(), 1, sources), source_end(di, table.source_end.data(), 1, sources);
+  const Column<DI> taken_column(di, table.taken.data(), 1, emitters);
+  auto float_column = [&](int32_t field) {
+    return Column<DF>(df, table.floats.data() + field, EmitterTable::float_fields, emitters);
+  };
+  auto double_column = [&](int32_t field) {
+    return Column<DD>(dd, table.doubles.data() + field, EmitterTable::double_fields, emitters);
+  };
+  struct Column3 {
+    Column<DF> x, y, z;
+  };
+  auto float_column3 = [&](int32_t field) { return Column3{float_column(field), float_column(field + 1), float_column(field + 2)}; };
+  const Column3 p0_column = float_column3(EmitterTable::p0), edge1_column = float_column3(EmitterTable::edge1),
+                edge2_column = float_column3(EmitterTable::edge2), normal_column = float_column3(EmitterTable::normal),
+                emission_column = float_column3(EmitterTable::emission);
+  const Column<DF> area_column = float_column(EmitterTable::area), probability_column = float_column(EmitterTable::probability);
+  const Column<DD> centroid_x = double_column(EmitterTable::centroid), centroid_y = double_column(EmitterTable::centroid + 1),
+                   centroid_z = double_column(EmitterTable::centroid + 2), radius_column = double_column(EmitterTable::radius);
+  auto fetch3 = [&](const Column3& c, hn::Vec<DI> row) { return F3{c.x(df, row), c.y(df, row), c.z(df, row)}; };
+
   for (size_t k = 0; k < n; k += lanes) {
     // The choices: find_interval over the sources, then over the chosen mesh's emitters (the
     // halvings of each lane as many as its own; lanes done halve no more).
     VF choice, ux, uy;
     hn::LoadInterleaved2(df, &l.choices[k].x, choice, uy);
     hn::LoadInterleaved2(df, &l.light_point[k].x, ux, uy);
-    auto find = [&](const double* cdf, hn::Vec<DI> base, hn::Vec<DI> count, VD u) {
+    auto find = [&](const Column<DD>& cdf, hn::Vec<DI> base, hn::Vec<DI> count, VD u) {
       for (auto more = hn::Gt(count, hn::Set(di, 1)); !hn::AllFalse(di, more); more = hn::Gt(count, hn::Set(di, 1))) {
         const auto half = hn::ShiftRight<1>(count), middle = hn::Add(base, half);
-        const VD at = hn::GatherIndex(dd, cdf, hn::PromoteTo(di64, middle));
-        const auto below = hn::RebindMask(di, as_float_mask(dd, df, hn::Le(at, u)));
+        const auto below = hn::RebindMask(di, as_float_mask(dd, df, hn::Le(cdf(dd, middle), u)));
         base = hn::IfThenElse(hn::And(more, below), middle, base);
         count = hn::IfThenElse(more, hn::Sub(count, half), count);
       }
-      const VD at = hn::GatherIndex(dd, cdf, hn::PromoteTo(di64, base));
-      return hn::IfThenElse(hn::RebindMask(di, as_float_mask(dd, df, hn::Le(at, u))), hn::Add(base, hn::Set(di, 1)), base);
+      const auto below = hn::RebindMask(di, as_float_mask(dd, df, hn::Le(cdf(dd, base), u)));
+      return hn::IfThenElse(below, hn::Add(base, hn::Set(di, 1)), base);
     };
-    const auto last_source = hn::Set(di, int32_t(table.source_cdf.size()) - 1);
-    const auto source = hn::Min(find(table.source_cdf.data(), hn::Zero(di), hn::Add(last_source, hn::Set(di, 1)),
-                                     hn::PromoteTo(dd, choice)),
-                                last_source);
-    const auto first = hn::GatherIndex(di, table.source_first.data(), source);
-    const auto end = hn::GatherIndex(di, table.source_end.data(), source);
+    const auto last_source = hn::Set(di, int32_t(sources) - 1);
+    const auto source =
+        hn::Min(find(source_cdf, hn::Zero(di), hn::Set(di, int32_t(sources)), hn::PromoteTo(dd, choice)), last_source);
+    const auto first = source_first(di, source), end = source_end(di, source);
     const auto mesh = hn::Gt(first, none);
     // Lanes of no mesh search emitter 0's one-entry range, and are marked below.
     const auto from_emitter = hn::IfThenElseZero(mesh, first);
     const auto count = hn::IfThenElse(mesh, hn::Sub(end, first), hn::Set(di, 1));
     const VD u = hn::PromoteTo(dd, ux);
     const auto last = hn::Sub(hn::Add(from_emitter, count), hn::Set(di, 1));
-    const auto index = hn::Min(find(table.emitter_cdf.data(), from_emitter, count, u), last);
+    const auto index = hn::Min(find(emitter_cdf, from_emitter, count, u), last);
     // rescaled (lights.cpp): u over the emitter's interval of the cdf, below 1.
     const auto previous = hn::Gt(index, from_emitter);
-    const auto before = hn::PromoteTo(di64, hn::Max(hn::Sub(index, hn::Set(di, 1)), hn::Zero(di)));
-    const VD low = hn::IfThenElseZero(as_double_mask(dd, di, previous), hn::GatherIndex(dd, table.emitter_cdf.data(), before));
-    const VD high = hn::GatherIndex(dd, table.emitter_cdf.data(), hn::PromoteTo(di64, index));
+    const VD low = hn::IfThenElseZero(as_double_mask(dd, di, previous),
+                                      emitter_cdf(dd, hn::Max(hn::Sub(index, hn::Set(di, 1)), hn::Zero(di))));
+    const VD high = emitter_cdf(dd, index);
     const VF r = hn::DemoteTo(df, hn::Div(hn::Sub(u, low), hn::Sub(high, low)));
     const VF below_one = hn::Set(df, 0x1.fffffep-1f);
     const VF rescaled = hn::IfThenElse(hn::Lt(below_one, r), below_one, r);
-    const auto taken = hn::And(mesh, hn::Ne(hn::GatherIndex(di, table.taken.data(), index), hn::Zero(di)));
+    const auto taken = hn::And(mesh, hn::Ne(taken_column(di, index), hn::Zero(di)));
     hn::StoreU(hn::IfThenElse(taken, index, none), di, &l.light_emitter[k]);
     ux = hn::IfThenElse(hn::RebindMask(df, taken), rescaled, ux);
     hn::StoreInterleaved2(ux, uy, df, &l.light_point[k].x);
-    const auto float_index = hn::Mul(index, hn::Set(di, EmitterTable::float_fields));
-    const auto double_index = hn::ShiftLeft<2>(hn::PromoteTo(di64, index));
-    auto gather = [&](int32_t field) { return hn::GatherIndex(df, floats + field, float_index); };
-    auto gather3 = [&](int32_t field) { return F3{gather(field), gather(field + 1), gather(field + 2)}; };
-    auto gather_double = [&](int32_t field) { return hn::GatherIndex(dd, doubles + field, double_index); };
     F3 from;
     hn::LoadInterleaved3(df, &l.p[k].x, from.x, from.y, from.z);
-    const F3 normal = gather3(EmitterTable::normal);
-    const VF area = gather(EmitterTable::area);
+    const F3 normal = fetch3(normal_column, index);
+    const VF area = area_column(df, index);
 
     // subtended's bound (lights.cpp): where it holds, the triangle is sampled by area.
     const D3 origin = promote(dd, from);
-    const D3 to_centroid{hn::Sub(gather_double(EmitterTable::centroid), origin.x),
-                         hn::Sub(gather_double(EmitterTable::centroid + 1), origin.y),
-                         hn::Sub(gather_double(EmitterTable::centroid + 2), origin.z)};
+    const D3 to_centroid{hn::Sub(centroid_x(dd, index), origin.x), hn::Sub(centroid_y(dd, index), origin.y),
+                         hn::Sub(centroid_z(dd, index), origin.z)};
     const VD h = hn::Abs(dot(to_centroid, promote(dd, normal)));
-    const VD off_centre = hn::Sub(hn::Sqrt(dot(to_centroid, to_centroid)), gather_double(EmitterTable::radius));
+    const VD off_centre = hn::Sub(hn::Sqrt(dot(to_centroid, to_centroid)), radius_column(dd, index));
     const VD nearest = hn::IfThenElse(hn::Lt(off_centre, h), h, off_centre);
     const VD bound = hn::Mul(hn::Mul(hn::Mul(hn::Set(dd, 0.99 * min_spherical_area), nearest), nearest), nearest);
     const auto by_area_d = hn::And(hn::Gt(nearest, hn::Zero(dd)), hn::Lt(hn::Mul(hn::PromoteTo(dd, area), h), bound));
-    // The mask from double lanes to float lanes, through a value each represents exactly.
     const auto by_area = hn::And(hn::RebindMask(df, taken), as_float_mask(dd, df, by_area_d));
 
     // The point uniform by area (warps.h's uniform_triangle) and its density by solid angle.
     const auto fold = hn::Gt(hn::Add(ux, uy), one);
     const VF bx = hn::IfThenElse(fold, hn::Sub(one, ux), ux), by = hn::IfThenElse(fold, hn::Sub(one, uy), uy);
-    const F3 p0 = gather3(EmitterTable::p0), edge1 = gather3(EmitterTable::edge1), edge2 = gather3(EmitterTable::edge2);
+    const F3 p0 = fetch3(p0_column, index), edge1 = fetch3(edge1_column, index), edge2 = fetch3(edge2_column, index);
     const F3 position{hn::Add(hn::Add(p0.x, hn::Mul(bx, edge1.x)), hn::Mul(by, edge2.x)),
                       hn::Add(hn::Add(p0.y, hn::Mul(bx, edge1.y)), hn::Mul(by, edge2.y)),
                       hn::Add(hn::Add(p0.z, hn::Mul(bx, edge1.z)), hn::Mul(by, edge2.z))};
-    const VF pdf_area = hn::Div(gather(EmitterTable::probability), area);
+    const VF pdf_area = hn::Div(probability_column(df, index), area);
     const F3 to_light{hn::Sub(position.x, from.x), hn::Sub(position.y, from.y), hn::Sub(position.z, from.z)};
     const VF distance2 = dot(to_light, to_light);
     const VF inverse = hn::Div(one, hn::Sqrt(distance2));
     const F3 wi{hn::Mul(to_light.x, inverse), hn::Mul(to_light.y, inverse), hn::Mul(to_light.z, inverse)};
     const VF cos_light = hn::Neg(dot(normal, wi));
     const auto lit = hn::Gt(cos_light, zero);  // only the front face emits
-    const F3 emission = gather3(EmitterTable::emission);
+    const F3 emission = fetch3(emission_column, index);
 
     hn::StoreInterleaved3(wi.x, wi.y, wi.z, df, &l.light_wi[k].x);
     hn::StoreInterleaved3(position.x, position.y, position.z, df, &l.light_position[k].x);

@@ -59,11 +59,20 @@ void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
   EXPECT_EQ(a.z, b.z) << what;
 }
 
+// The kernel holds a table with no more rows than lanes in a vector, and gathers from a
+// larger one: the scene of eight emitters and five sources, and its ceiling light alone (two
+// emitters, two sources), give both on every vector target.
+Scene ceiling_light_scene() {
+  Scene scene = lit_scene();
+  scene.meshes.resize(1);
+  return scene;
+}
+
 TEST(LightLanes, MatchTheScalarSamplesOnEveryInstructionSet) {
-  const Scene scene = lit_scene();
-  const Lights lights(scene);
   const std::vector<int64_t> targets = batched::targets();
   ASSERT_GE(targets.size(), 2u);  // a vector target and the one-lane fallback at least
+  for (const Scene& scene : {lit_scene(), ceiling_light_scene()}) {
+  const Lights lights(scene);
   for (int64_t target : targets) {
     batched::use_target(target);
     SplitMix64 rng(uint64_t(target) * 5 + 3);
@@ -101,6 +110,7 @@ TEST(LightLanes, MatchTheScalarSamplesOnEveryInstructionSet) {
     // or the comparison proves little.
     EXPECT_TRUE(in_kernel > n / 10 && in_kernel < n - n / 10) << in_kernel;
     EXPECT_GT(unlit, n / 100) << unlit;
+  }
   }
   batched::use_target(0);
 }
