@@ -11,6 +11,7 @@
 #define HWY_TARGET_INCLUDE "render/hit_lanes.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "render/lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace pmj {
@@ -22,16 +23,7 @@ using DI = hn::RebindToSigned<D>;
 using V = hn::Vec<D>;
 using VI = hn::Vec<DI>;
 
-struct V3 {
-  V x, y, z;
-};
-
-HWY_INLINE V dot(const V3& a, const V3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
-HWY_INLINE V3 select(hn::Mask<D> m, const V3& a, const V3& b) {
-  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
-}
-HWY_INLINE V3 negate(const V3& a) { return {hn::Neg(a.x), hn::Neg(a.y), hn::Neg(a.z)}; }
-HWY_INLINE void store3(D d, const V3& v, glm::vec3* p) { hn::StoreInterleaved3(v.x, v.y, v.z, d, &p->x); }
+using V3 = Vec3<V>;
 
 // (1 - u - v) a + u b + v c, as glm evaluates it.
 HWY_INLINE V3 interpolate(V w, V u, V v, const V3& a, const V3& b, const V3& c) {
@@ -55,6 +47,11 @@ void HitVertices(const SurfaceTable& t, std::span<const Hit> hits, std::span<con
   const float* faces = &t.faces.data()->normal.x;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const VI none = hn::Set(di, -1);
+  const size_t meshes = t.taken.size();
+  const Column<DI> taken_column(di, t.taken.data(), 1, meshes), base_column(di, t.triangle_base.data(), 1, meshes);
+  const Column<DI> smooth_column(di, t.smooth.data(), 1, meshes);
+  const Column<D> albedo_x(d, t.albedo.data(), 3, meshes), albedo_y(d, t.albedo.data() + 1, 3, meshes),
+      albedo_z(d, t.albedo.data() + 2, 3, meshes);
   for (size_t k = 0; k < n; k += lanes) {
     // Lanes past the last hit read hit 0, and are marked scalar.
     const auto in_batch = hn::FirstN(di, n - k);
@@ -63,10 +60,9 @@ void HitVertices(const SurfaceTable& t, std::span<const Hit> hits, std::span<con
     const VI mesh = hn::GatherIndex(di, hit_ints + 1, hit_index);
     const auto found = hn::And(in_batch, hn::Ne(mesh, none));
     const VI safe_mesh = hn::IfThenElseZero(found, mesh);
-    const auto taken = hn::And(found, hn::Ne(hn::GatherIndex(di, t.taken.data(), safe_mesh), hn::Zero(di)));
+    const auto taken = hn::And(found, hn::Ne(taken_column(di, safe_mesh), hn::Zero(di)));
     const VI triangle =
-        hn::IfThenElseZero(taken, hn::Add(hn::GatherIndex(di, t.triangle_base.data(), safe_mesh),
-                                          hn::GatherIndex(di, hit_ints + 2, hit_index)));
+        hn::IfThenElseZero(taken, hn::Add(base_column(di, safe_mesh), hn::GatherIndex(di, hit_ints + 2, hit_index)));
     const auto mask = hn::RebindMask(d, taken);
     const V u = hn::GatherIndex(d, hit_floats + 3, hit_index), v = hn::GatherIndex(d, hit_floats + 4, hit_index);
     const VI ray_index = hn::Mul(entry, hn::Set(di, ray_stride));
@@ -94,14 +90,12 @@ void HitVertices(const SurfaceTable& t, std::span<const Hit> hits, std::span<con
     // shading_normal (shading_normal.h), without a normal map.
     const V3 m = interpolate(w, u, v, at(t.normals.data(), 0), at(t.normals.data(), 1), at(t.normals.data(), 2));
     const V length2 = dot(m, m), inverse = hn::Div(one, hn::Sqrt(length2));
-    const auto smooth = hn::RebindMask(d, hn::Ne(hn::GatherIndex(di, t.smooth.data(), safe_mesh), hn::Zero(di)));
+    const auto smooth = hn::RebindMask(d, hn::Ne(smooth_column(di, safe_mesh), hn::Zero(di)));
     const V3 n = select(hn::And(smooth, hn::Gt(length2, zero)),
                         V3{hn::Mul(m.x, inverse), hn::Mul(m.y, inverse), hn::Mul(m.z, inverse)}, normal);
     const V3 shading = select(hn::Lt(dot(n, facing), zero), negate(n), n);
 
-    const VI albedo_index = hn::Mul(safe_mesh, hn::Set(di, 3));
-    const V3 albedo{hn::GatherIndex(d, t.albedo.data(), albedo_index), hn::GatherIndex(d, t.albedo.data() + 1, albedo_index),
-                    hn::GatherIndex(d, t.albedo.data() + 2, albedo_index)};
+    const V3 albedo{albedo_x(d, safe_mesh), albedo_y(d, safe_mesh), albedo_z(d, safe_mesh)};
 
     store3(d, p, &out.p[k]);
     store3(d, normal, &out.ng[k]);

@@ -11,6 +11,7 @@
 #define HWY_TARGET_INCLUDE "render/light_lanes.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "render/lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace pmj {
@@ -24,15 +25,9 @@ using DI64 = hn::Rebind<int64_t, DD>;
 using VF = hn::Vec<DF>;
 using VD = hn::Vec<DD>;
 
-struct F3 {
-  VF x, y, z;
-};
-struct D3 {
-  VD x, y, z;
-};
+using F3 = Vec3<VF>;
+using D3 = Vec3<VD>;
 
-HWY_INLINE VF dot(const F3& a, const F3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
-HWY_INLINE VD dot(const D3& a, const D3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
 HWY_INLINE D3 promote(DD dd, const F3& v) { return {hn::PromoteTo(dd, v.x), hn::PromoteTo(dd, v.y), hn::PromoteTo(dd, v.z)}; }
 
 // A mask of double lanes as one of the float lanes they stand beside, through a value each
@@ -43,39 +38,6 @@ HWY_INLINE hn::Mask<DF> as_float_mask(DD dd, DF df, hn::Mask<DD> m) {
 HWY_INLINE hn::Mask<DD> as_double_mask(DD dd, DI di, hn::Mask<DI> m) {
   return hn::Gt(hn::PromoteTo(dd, hn::IfThenElseZero(m, hn::Set(di, 1))), hn::Zero(dd));
 }
-
-// A column of a table, read at a vector of rows: held in a vector and permuted where the
-// table has no more rows than the vector has lanes (a scene's few lights: one instruction
-// where a gather loads every lane), else gathered. Row r is data[r * stride].
-template <class D>
-class Column {
- public:
-  using T = hn::TFromD<D>;
-  Column(D d, const T* data, int32_t stride, size_t rows) : data_(data), stride_(stride), held_(rows <= hn::Lanes(d)) {
-    HWY_ALIGN T entries[hn::MaxLanes(d)] = {};
-    if (held_)
-      for (size_t r = 0; r < rows; ++r) entries[r] = data[r * size_t(stride)];
-    vector_ = hn::Load(d, entries);
-  }
-  hn::Vec<D> operator()(D d, hn::Vec<DI> row) const {
-    if constexpr (sizeof(T) == 8) {
-      const DI64 di64;
-      if (held_) return hn::TableLookupLanes(vector_, hn::IndicesFromVec(d, hn::PromoteTo(di64, row)));
-      return hn::GatherIndex(d, data_, hn::PromoteTo(di64, hn::Mul(row, hn::Set(DI(), stride_))));
-    } else {
-      const hn::RebindToSigned<D> ds;
-      const auto index = hn::BitCast(ds, row);
-      if (held_) return hn::TableLookupLanes(vector_, hn::IndicesFromVec(d, index));
-      return hn::GatherIndex(d, data_, hn::Mul(index, hn::Set(ds, stride_)));
-    }
-  }
-
- private:
-  const T* data_;
-  int32_t stride_;
-  bool held_;
-  hn::Vec<D> vector_;
-};
 
 void SampleEmitters(const EmitterTable& table, ScatterLanes& l, size_t n) {
   const DD dd;

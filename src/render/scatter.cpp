@@ -16,6 +16,7 @@
 #define HWY_TARGET_INCLUDE "render/scatter.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "render/lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace pmj {
@@ -27,28 +28,7 @@ using V = hn::Vec<D>;
 using M = hn::Mask<D>;
 using DI = hn::RebindToSigned<D>;
 
-struct V3 {
-  V x, y, z;
-};
-
-HWY_INLINE V3 load3(D d, const glm::vec3* p) {
-  V3 v;
-  hn::LoadInterleaved3(d, &p->x, v.x, v.y, v.z);
-  return v;
-}
-HWY_INLINE void store3(D d, const V3& v, glm::vec3* p) { hn::StoreInterleaved3(v.x, v.y, v.z, d, &p->x); }
-
-HWY_INLINE V3 operator+(const V3& a, const V3& b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
-HWY_INLINE V3 operator-(const V3& a, const V3& b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
-HWY_INLINE V3 operator*(const V3& a, const V3& b) { return {hn::Mul(a.x, b.x), hn::Mul(a.y, b.y), hn::Mul(a.z, b.z)}; }
-HWY_INLINE V3 operator*(const V3& a, V s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
-HWY_INLINE V3 operator*(V s, const V3& a) { return {hn::Mul(s, a.x), hn::Mul(s, a.y), hn::Mul(s, a.z)}; }
-HWY_INLINE V3 operator/(const V3& a, V s) { return {hn::Div(a.x, s), hn::Div(a.y, s), hn::Div(a.z, s)}; }
-HWY_INLINE V3 select(M m, const V3& a, const V3& b) {
-  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
-}
-HWY_INLINE V dot(const V3& a, const V3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
-HWY_INLINE V3 negate(const V3& a) { return {hn::Neg(a.x), hn::Neg(a.y), hn::Neg(a.z)}; }
+using V3 = Vec3<V>;
 
 // offset_ray_origin (ray_tracer.h).
 HWY_INLINE V3 offset_origin(D d, const V3& p, const V3& ng, const V3& dir, V magnitude) {

@@ -42,7 +42,9 @@ Mesh jittered_grid(SplitMix64& rng, glm::vec3 centre, int cells, bool smooth, ui
   return mesh;
 }
 
-Scene grids() {
+// `extra` more small grids beside the four below, so that the kernel's per-mesh tables exceed
+// a vector's lanes (it gathers from them) or not (it holds them in a vector).
+Scene grids(int extra = 0) {
   SplitMix64 rng(11);
   Scene scene;
   Material red, blue;
@@ -59,6 +61,8 @@ Scene grids() {
   Mesh coloured = jittered_grid(rng, {0.6f, 0.0f, 0.6f}, 4, false, 1);
   coloured.colours.assign(coloured.positions.size(), glm::vec4(0.5f, 0.9f, 0.3f, 1.0f));
   scene.meshes.push_back(coloured);
+  for (int i = 0; i < extra; ++i)
+    scene.meshes.push_back(jittered_grid(rng, glm::vec3(-1.2f + 0.15f * float(i), 0.2f, 0.0f), 1, i % 2 == 0, i % 2));
   scene.bounds_min = glm::vec3(-1.5f), scene.bounds_max = glm::vec3(1.5f);
   return scene;
 }
@@ -70,10 +74,11 @@ void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
 }
 
 TEST(HitLanes, MatchTheScalarVertexNormalAndColourOnEveryInstructionSet) {
-  const Scene scene = grids();
-  const RayTracer tracer(scene);
   const std::vector<int64_t> targets = batched::targets();
   ASSERT_GE(targets.size(), 2u);  // a vector target and the one-lane fallback at least
+  for (const int extra : {0, 20}) {
+  const Scene scene = grids(extra);
+  const RayTracer tracer(scene);
   for (int64_t target : targets) {
     batched::use_target(target);
     SplitMix64 rng(uint64_t(target) * 3 + 1);
@@ -119,6 +124,7 @@ TEST(HitLanes, MatchTheScalarVertexNormalAndColourOnEveryInstructionSet) {
     // Both the kernel's hits and the scalar code's occur, or the comparison proves little.
     EXPECT_GT(in_kernel, n / 4) << in_kernel;
     EXPECT_GT(scalar_hits, n / 20) << scalar_hits;
+  }
   }
   batched::use_target(0);
 }
