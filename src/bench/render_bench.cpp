@@ -119,15 +119,13 @@ std::vector<Ray> light_rays(const Lights& lights, const std::vector<PathVertex>&
   return rays;
 }
 
-// Rays per second of one pass over `rays`, one at a time or in the tracer's packets (traced
-// as a coherent bundle if `coherent`, as the renderer traces its camera rays).
-double closest_hit_rate(const RayTracer& tracer, const std::vector<Ray>& rays, bool packets, bool coherent,
-                        double seconds) {
+// Rays per second of one pass over `rays`, one at a time or in the tracer's packets.
+double closest_hit_rate(const RayTracer& tracer, const std::vector<Ray>& rays, bool packets, double seconds) {
   std::vector<Hit> hits(rays.size());
   return best_rate(seconds, double(rays.size()), [&] {
     uint64_t found = 0;
     if (packets) {
-      tracer.intersect(rays, hits, coherent);
+      tracer.intersect(rays, hits);
       for (const Hit& h : hits) found += h.found();
     } else {
       for (const Ray& r : rays) found += tracer.intersect(r.origin, r.direction, hits[0], r.t_max);
@@ -164,8 +162,8 @@ RayFigures measure_rays(const SceneView& view, const BenchSettings& s) {
   SplitMix64 rng(1);
   const std::vector<Ray> diffuse = diffuse_rays(hits, rng), shadow = light_rays(view.lights, hits, rng);
   for (int packets = 0; packets < 2; ++packets) {
-    f.primary[packets] = closest_hit_rate(view.tracer, primary, packets, true, s.seconds);
-    f.incoherent[packets] = closest_hit_rate(view.tracer, diffuse, packets, false, s.seconds);
+    f.primary[packets] = closest_hit_rate(view.tracer, primary, packets, s.seconds);
+    f.incoherent[packets] = closest_hit_rate(view.tracer, diffuse, packets, s.seconds);
     f.shadow[packets] = occlusion_rate(view.tracer, shadow, packets, s.seconds);
   }
   return f;

@@ -173,7 +173,7 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       ray.t_max = std::numeric_limits<float>::infinity(), ray.time = path.time, ray.from_camera = segments == 1;
     }
     clock.lap(&PathProfile::rest);
-    view.tracer.intersect(b.rays_, b.hits_, segments == 1);
+    view.tracer.intersect(b.rays_, b.hits_);
     clock.lap(&PathProfile::embree);
     if (b.profile) b.profile->closest_rays += b.rays_.size();
 

@@ -183,10 +183,9 @@ bool RayTracer::occluded(glm::vec3 o, glm::vec3 d, float t_max, float time) cons
 }
 
 template <int N>
-void RayTracer::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits, bool coherent) const {
+void RayTracer::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for (size_t first = 0; first < rays.size(); first += N) {
     const int lanes = int(std::min<size_t>(N, rays.size() - first));
     typename Packet<N>::RayHit packet;
@@ -227,11 +226,11 @@ void RayTracer::occluded_packets(std::span<const Ray> rays, std::span<uint8_t> b
   }
 }
 
-void RayTracer::intersect(std::span<const Ray> rays, std::span<Hit> hits, bool coherent) const {
+void RayTracer::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
   switch (packet_width_) {
-    case 16: return intersect_packets<16>(rays, hits, coherent);
-    case 8: return intersect_packets<8>(rays, hits, coherent);
-    default: return intersect_packets<4>(rays, hits, coherent);
+    case 16: return intersect_packets<16>(rays, hits);
+    case 8: return intersect_packets<8>(rays, hits);
+    default: return intersect_packets<4>(rays, hits);
   }
 }
 

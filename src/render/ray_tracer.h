@@ -86,10 +86,7 @@ class RayTracer {
   bool occluded(glm::vec3 origin, glm::vec3 direction, float t_max, float time = 0.0f) const;
   // The same for a batch, in packets: hits[k] for rays[k] (hits[k].found() false if none);
   // blocked[k] for rays[k]. A lane's result does not depend on the rays beside it.
-  // `coherent`: rays that start close together and point nearly alike, in order (a tile's
-  // camera rays), which Embree then traverses packet by packet as a bundle: the same hits,
-  // 4% less render time on anchor cornell.
-  void intersect(std::span<const Ray> rays, std::span<Hit> hits, bool coherent = false) const;
+  void intersect(std::span<const Ray> rays, std::span<Hit> hits) const;
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Lanes per packet: 16 with AVX-512, 8 with AVX2, 4 otherwise (Embree's native widths).
   int packet_width() const { return packet_width_; }
@@ -103,7 +100,7 @@ class RayTracer {
 
  private:
   template <int N>
-  void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits, bool coherent) const;
+  void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const;
   template <int N>
   void occluded_packets(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
 

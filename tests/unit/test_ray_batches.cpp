@@ -89,34 +89,6 @@ TEST_P(RayBatches, ClosestHitsAreThoseOfSingleRays) {
   EXPECT_FALSE(hits[33].found());
 }
 
-// Traced as a coherent bundle, a camera's rays (from one point, over a grid, in scanline
-// order) and random ones find what incoherent packets find, bit for bit: the flag changes
-// Embree's traversal, not its hits.
-TEST_P(RayBatches, ACoherentBundleFindsWhatIncoherentPacketsFind) {
-  SplitMix64 rng(14);
-  const Scene scene = random_triangles(rng);
-  const RayTracer tracer(scene, GetParam());
-  std::vector<Ray> camera;
-  for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 40; ++x) {
-      const glm::vec3 through(-1.2f + 0.06f * float(x), 1.2f - 0.06f * float(y), 0.0f);
-      const glm::vec3 eye(0.0f, 0.0f, 4.0f);
-      camera.push_back({eye, glm::normalize(through - eye), std::numeric_limits<float>::infinity(), 0.0f, true});
-    }
-  for (const std::vector<Ray>& rays : {camera, random_rays(rng, 1001)}) {
-    std::vector<Hit> incoherent(rays.size()), coherent(rays.size());
-    tracer.intersect(rays, incoherent);
-    tracer.intersect(rays, coherent, true);
-    size_t found = 0;
-    for (size_t k = 0; k < rays.size(); ++k) {
-      expect_same(coherent[k], incoherent[k], k);
-      found += coherent[k].found();
-    }
-    EXPECT_GT(found, rays.size() / 10);
-    EXPECT_LT(found, rays.size());
-  }
-}
-
 TEST_P(RayBatches, OcclusionIsThatOfSingleRays) {
   SplitMix64 rng(12);
   const Scene scene = random_triangles(rng);
