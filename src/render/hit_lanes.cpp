@@ -123,7 +123,7 @@ SurfaceTable::SurfaceTable(const Scene& scene) {
     const Material& material = scene.materials[mesh.material];
     const bool normal_map = material.normal_texture.texture >= 0 && !mesh.tangents.empty();
     triangle_base.push_back(int32_t(faces.size()));
-    taken.push_back(!mesh.moving() && material.albedo_texture.texture < 0 && mesh.colours.empty() && !normal_map ? -1 : 0);
+    taken.push_back(!mesh.moving() && !normal_map ? -1 : 0);
     smooth.push_back(mesh.normals.empty() ? 0 : -1);
     albedo.insert(albedo.end(), {material.albedo.x, material.albedo.y, material.albedo.z});
     for (const glm::uvec3 c : mesh.triangles) {

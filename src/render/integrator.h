@@ -217,7 +217,9 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
                          surface_colour(view.scene, mesh, tri, hit.u, hit.v, material.emission, material.emission_texture);
       }
       if (segments >= settings.max_segments) continue;
-      const glm::vec3 albedo = in_lanes ? at.albedo[k] : base_colour(view.scene, mesh, tri, hit.u, hit.v);
+      const bool plain_colour = material.albedo_texture.texture < 0 && mesh.colours.empty();
+      const glm::vec3 albedo =
+          in_lanes && plain_colour ? at.albedo[k] : base_colour(view.scene, mesh, tri, hit.u, hit.v);
       SurfaceBsdf bsdf{albedo};
       if (glossy) {
         const glm::vec3 texel =

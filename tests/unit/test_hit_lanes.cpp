@@ -1,7 +1,8 @@
 // The vertices, shading normals and base colours the vector kernel of render/hit_lanes.cpp
 // computes for a batch of hits are, bit for bit and on every instruction set this CPU runs,
-// what path_vertex, shading_normal and base_colour give one hit at a time; the hits it
-// cannot take (a moving mesh, vertex colours) and the misses it leaves to them.
+// what path_vertex, shading_normal and base_colour give one hit at a time (the base colour
+// factor alone where vertex colours multiply it); the hits it cannot take (a moving mesh) and
+// the misses it leaves to them.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -50,7 +51,7 @@ Scene grids(int extra = 0) {
   Material red, blue;
   red.albedo = glm::vec3(0.7f, 0.1f, 0.05f), blue.albedo = glm::vec3(0.1f, 0.2f, 0.6f);
   scene.materials = {red, blue};
-  // Smooth and flat, the kernel's; a moving one and a vertex-coloured one, the scalar code's.
+  // Smooth and flat and vertex-coloured, the kernel's; a moving one, the scalar code's.
   scene.meshes.push_back(jittered_grid(rng, {-0.6f, 0.0f, -0.6f}, 6, true, 0));
   scene.meshes.push_back(jittered_grid(rng, {0.6f, 0.1f, -0.6f}, 5, false, 1));
   Mesh moving = jittered_grid(rng, {-0.6f, -0.1f, 0.6f}, 4, true, 0);
@@ -103,7 +104,7 @@ TEST(HitLanes, MatchTheScalarVertexNormalAndColourOnEveryInstructionSet) {
         continue;
       }
       const Mesh& mesh = scene.meshes[hit.mesh];
-      const bool takes = !mesh.moving() && mesh.colours.empty();
+      const bool takes = !mesh.moving();
       ASSERT_EQ(!lanes.scalar[k], takes) << what;
       if (!takes) {
         ++scalar_hits;
@@ -119,7 +120,8 @@ TEST(HitLanes, MatchTheScalarVertexNormalAndColourOnEveryInstructionSet) {
       const Material& material = scene.materials[mesh.material];
       expect_bits(lanes.shading_normal[k],
                   shading_normal(scene, mesh, material, v.triangle, hit.u, hit.v, rays[k].time, v.ng, v.facing), what);
-      expect_bits(lanes.albedo[k], base_colour(scene, mesh, v.triangle, hit.u, hit.v), what);
+      if (mesh.colours.empty()) expect_bits(lanes.albedo[k], base_colour(scene, mesh, v.triangle, hit.u, hit.v), what);
+      expect_bits(lanes.albedo[k], material.albedo, what);
     }
     // Both the kernel's hits and the scalar code's occur, or the comparison proves little.
     EXPECT_GT(in_kernel, n / 4) << in_kernel;
