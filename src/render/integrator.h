@@ -202,7 +202,8 @@ void trace_paths(const SceneView& view, const PathSettings& settings, std::span<
       const Material& material = view.scene.materials[mesh.material];
       const bool in_lanes = !at.scalar[k];
       const PathVertex vertex =
-          in_lanes ? PathVertex{mesh.triangles[hit.triangle], at.p[k], at.ng[k], at.facing[k], at.cos_out[k], at.magnitude[k]}
+          in_lanes ? PathVertex{mesh.triangles[hit.triangle], at.p[k], at.ng[k], at.facing[k], at.cos_out[k],
+                                at.magnitude[k]}
                    : path_vertex(mesh, view.tracer.faces(hit.mesh), hit, path.direction, path.time);
       const glm::uvec3 tri = vertex.triangle;
       if (material.emissive() && vertex.cos_out > 0) {

@@ -28,7 +28,9 @@ using VD = hn::Vec<DD>;
 using F3 = Vec3<VF>;
 using D3 = Vec3<VD>;
 
-HWY_INLINE D3 promote(DD dd, const F3& v) { return {hn::PromoteTo(dd, v.x), hn::PromoteTo(dd, v.y), hn::PromoteTo(dd, v.z)}; }
+HWY_INLINE D3 promote(DD dd, const F3& v) {
+  return {hn::PromoteTo(dd, v.x), hn::PromoteTo(dd, v.y), hn::PromoteTo(dd, v.z)};
+}
 
 // A mask of double lanes as one of the float lanes they stand beside, through a value each
 // represents exactly; and back.
@@ -47,8 +49,10 @@ void SampleEmitters(const EmitterTable& table, ScatterLanes& l, size_t n) {
   const size_t emitters = table.taken.size(), sources = table.source_cdf.size();
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const auto none = hn::Set(di, -1);
-  const Column<DD> source_cdf(dd, table.source_cdf.data(), 1, sources), emitter_cdf(dd, table.emitter_cdf.data(), 1, emitters);
-  const Column<DI> source_first(di, table.source_first.data(), 1, sources), source_end(di, table.source_end.data(), 1, sources);
+  const Column<DD> source_cdf(dd, table.source_cdf.data(), 1, sources);
+  const Column<DD> emitter_cdf(dd, table.emitter_cdf.data(), 1, emitters);
+  const Column<DI> source_first(di, table.source_first.data(), 1, sources);
+  const Column<DI> source_end(di, table.source_end.data(), 1, sources);
   const Column<DI> taken_column(di, table.taken.data(), 1, emitters);
   auto float_column = [&](int32_t field) {
     return Column<DF>(df, table.floats.data() + field, EmitterTable::float_fields, emitters);
@@ -59,13 +63,18 @@ void SampleEmitters(const EmitterTable& table, ScatterLanes& l, size_t n) {
   struct Column3 {
     Column<DF> x, y, z;
   };
-  auto float_column3 = [&](int32_t field) { return Column3{float_column(field), float_column(field + 1), float_column(field + 2)}; };
+  auto float_column3 = [&](int32_t field) {
+    return Column3{float_column(field), float_column(field + 1), float_column(field + 2)};
+  };
   const Column3 p0_column = float_column3(EmitterTable::p0), edge1_column = float_column3(EmitterTable::edge1),
                 edge2_column = float_column3(EmitterTable::edge2), normal_column = float_column3(EmitterTable::normal),
                 emission_column = float_column3(EmitterTable::emission);
-  const Column<DF> area_column = float_column(EmitterTable::area), probability_column = float_column(EmitterTable::probability);
-  const Column<DD> centroid_x = double_column(EmitterTable::centroid), centroid_y = double_column(EmitterTable::centroid + 1),
-                   centroid_z = double_column(EmitterTable::centroid + 2), radius_column = double_column(EmitterTable::radius);
+  const Column<DF> area_column = float_column(EmitterTable::area);
+  const Column<DF> probability_column = float_column(EmitterTable::probability);
+  const Column<DD> centroid_x = double_column(EmitterTable::centroid);
+  const Column<DD> centroid_y = double_column(EmitterTable::centroid + 1);
+  const Column<DD> centroid_z = double_column(EmitterTable::centroid + 2);
+  const Column<DD> radius_column = double_column(EmitterTable::radius);
   auto fetch3 = [&](const Column3& c, hn::Vec<DI> row) { return F3{c.x(df, row), c.y(df, row), c.z(df, row)}; };
 
   for (size_t k = 0; k < n; k += lanes) {

@@ -162,7 +162,8 @@ Lights::Lights(const Scene& scene) : scene_(scene), index_of_(scene.meshes.size(
     const Material& material = scene.materials[mesh.material];
     table_.taken.push_back(!mesh.moving() && material.emission_texture.texture < 0 && !material.masked ? -1 : 0);
     const Shape& s = e.shape;
-    for (const glm::vec3 v : {s.p0, s.edge1, s.edge2, s.normal}) table_.floats.insert(table_.floats.end(), {v.x, v.y, v.z});
+    for (const glm::vec3 v : {s.p0, s.edge1, s.edge2, s.normal})
+      table_.floats.insert(table_.floats.end(), {v.x, v.y, v.z});
     table_.floats.insert(table_.floats.end(), {s.area, probability_[table_.taken.size() - 1], material.emission.x,
                                                material.emission.y, material.emission.z});
     table_.doubles.insert(table_.doubles.end(), {s.centroid.x, s.centroid.y, s.centroid.z, s.radius});

@@ -113,7 +113,8 @@ RayTracer::RayTracer(const Scene& scene, Intersection intersection) : surfaces_(
   faces_.resize(scene.meshes.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
-    if (!mesh.moving()) faces_[m] = std::span(surfaces_->faces).subspan(surfaces_->triangle_base[m], mesh.triangles.size());
+    if (!mesh.moving())
+      faces_[m] = std::span(surfaces_->faces).subspan(surfaces_->triangle_base[m], mesh.triangles.size());
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // A moving mesh gives Embree one vertex buffer per time step.
     const auto& steps = mesh.moving() ? mesh.steps : std::vector<std::vector<glm::vec3>>{mesh.positions};
