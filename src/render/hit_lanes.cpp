@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "render/scatter.h"
 #include "render/scene.h"
 
 #undef HWY_TARGET_INCLUDE
@@ -139,12 +140,8 @@ SurfaceTable::SurfaceTable(const Scene& scene) {
   }
 }
 
-// The most float lanes any x86 target has (AVX-512's 16): the lanes are padded to a multiple,
-// so that the last vector writes inside them.
-constexpr size_t padding = 64 / sizeof(float);
-
 void hit_vertices(const SurfaceTable& table, std::span<const Hit> hits, std::span<const Ray> rays, HitLanes& lanes) {
-  const size_t n = hits.size(), padded = (n + padding - 1) / padding * padding;
+  const size_t n = hits.size(), padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   if (lanes.scalar.size() < padded) {  // they grow and never shrink
     for (auto* v : {&lanes.p, &lanes.ng, &lanes.facing, &lanes.shading_normal, &lanes.albedo}) v->resize(padded);
     lanes.cos_out.resize(padded), lanes.magnitude.resize(padded), lanes.scalar.resize(padded);

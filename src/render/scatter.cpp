@@ -224,13 +224,8 @@ namespace pmj {
 
 HWY_EXPORT(ScatterKernel);
 
-// The most float lanes any x86 target has (AVX-512's 16; HWY_MAX_BYTES here is the last
-// target's): arrays are padded to a multiple, so that the last vector reads and writes inside
-// them.
-constexpr size_t padding = 64 / sizeof(float);
-
 void ScatterLanes::make_room(size_t n) {
-  const size_t padded = (n + padding - 1) / padding * padding;
+  const size_t padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   if (p.size() >= padded) return;
   for (auto* v : {&p, &ng, &facing, &shading_normal, &albedo, &throughput, &wo, &f0, &light_wi, &light_position,
                   &light_radiance, &local_direction, &shadow_origin, &shadow_direction, &contribution, &next_origin,

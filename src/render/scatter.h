@@ -7,6 +7,7 @@
 // changes no bit.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,10 @@ namespace pmj {
 
 // One entry per scattering vertex, field by field: the arrays the kernel reads a vector at a
 // time. The caller makes room for the vertex count; the kernel reads the first n.
+// The most float lanes any x86 target has (AVX-512's 16): the kernels' arrays are padded to
+// a multiple, so that the last vector reads and writes inside them.
+inline constexpr size_t lane_padding = 64 / sizeof(float);
+
 struct ScatterLanes {
   // The vertex; albedo is the base colour.
   std::vector<glm::vec3> p, ng, facing, shading_normal, albedo, throughput;

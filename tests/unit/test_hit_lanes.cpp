@@ -11,16 +11,15 @@
 #include "render/path_vertex.h"
 #include "render/shading_normal.h"
 #include "samplers/batched_draws.h"
+#include "support/lane_checks.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 
 namespace pmj {
 namespace {
 
-float uniform(SplitMix64& rng) { return to_unit_float(rng.next_u32()); }
-glm::vec3 in_cube(SplitMix64& rng, float side) {
-  return side * glm::vec3(uniform(rng) - 0.5f, uniform(rng) - 0.5f, uniform(rng) - 0.5f);
-}
+using test::expect_bits, test::in_cube, test::uniform;
+
 
 // A grid of `cells` x `cells` quads about `centre`, its vertices jittered, so that the
 // triangles are tilted every way and every coordinate sums rounded terms; with jittered
@@ -66,12 +65,6 @@ Scene grids(int extra = 0) {
     scene.meshes.push_back(jittered_grid(rng, glm::vec3(-1.2f + 0.15f * float(i), 0.2f, 0.0f), 1, i % 2 == 0, i % 2));
   scene.bounds_min = glm::vec3(-1.5f), scene.bounds_max = glm::vec3(1.5f);
   return scene;
-}
-
-void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
-  EXPECT_EQ(a.x, b.x) << what;
-  EXPECT_EQ(a.y, b.y) << what;
-  EXPECT_EQ(a.z, b.z) << what;
 }
 
 TEST(HitLanes, MatchTheScalarVertexNormalAndColourOnEveryInstructionSet) {

@@ -10,13 +10,15 @@
 
 #include "render/lights.h"
 #include "samplers/batched_draws.h"
+#include "support/lane_checks.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 
 namespace pmj {
 namespace {
 
-float uniform(SplitMix64& rng) { return to_unit_float(rng.next_u32()); }
+using test::expect_bits, test::uniform;
+
 
 Mesh quad(glm::vec3 corner, glm::vec3 a, glm::vec3 b, uint32_t material) {
   Mesh mesh;
@@ -51,12 +53,6 @@ Scene lit_scene() {
   scene.punctual_lights = {point};
   scene.bounds_min = glm::vec3(-1.0f, 0.0f, -1.0f), scene.bounds_max = glm::vec3(1.0f, 2.0f, 1.0f);
   return scene;
-}
-
-void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
-  EXPECT_EQ(a.x, b.x) << what;
-  EXPECT_EQ(a.y, b.y) << what;
-  EXPECT_EQ(a.z, b.z) << what;
 }
 
 // The kernel holds a table with no more rows than lanes in a vector, and gathers from a

@@ -15,16 +15,15 @@
 #include "render/integrator.h"
 #include "render/scatter.h"
 #include "samplers/batched_draws.h"
+#include "support/lane_checks.h"
 #include "samplers/bits.h"
 #include "samplers/hash.h"
 
 namespace pmj {
 namespace {
 
-float uniform(SplitMix64& rng) { return to_unit_float(rng.next_u32()); }
-glm::vec3 in_cube(SplitMix64& rng, float side) {
-  return side * glm::vec3(uniform(rng) - 0.5f, uniform(rng) - 0.5f, uniform(rng) - 0.5f);
-}
+using test::expect_bits, test::in_cube, test::uniform;
+
 glm::vec3 unit(SplitMix64& rng) {
   glm::vec3 v;
   do v = in_cube(rng, 2.0f);
@@ -128,12 +127,6 @@ ScatterLanes random_lanes(SplitMix64& rng, size_t n) {
     l.choices[k] = {uniform(rng), uniform(rng)};
   }
   return l;
-}
-
-void expect_bits(glm::vec3 a, glm::vec3 b, const std::string& what) {
-  EXPECT_EQ(a.x, b.x) << what;
-  EXPECT_EQ(a.y, b.y) << what;
-  EXPECT_EQ(a.z, b.z) << what;
 }
 
 TEST(ScatterKernel, MatchesTheScalarFormulasOnEveryInstructionSet) {
